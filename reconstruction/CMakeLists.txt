@@ -1,0 +1,3 @@
+twin_module(twin_reconstruction)
+target_link_libraries(twin_reconstruction INTERFACE twin_core)
+add_library(twin::reconstruction ALIAS twin_reconstruction)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian packages HarnessTwin builds against (LIBRARY_NOTES.md), only those missing.
+# Used by the README commands and .ci/run. Runs apt-get as root, or through sudo otherwise.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  liburdfdom-dev libtinyxml-dev libassimp-dev libfcl-dev liboctomap-dev
+  libbullet-dev libbullet-extras-dev libeigen3-dev libpcl-dev libcgal-dev libembree-dev
+  libnanoflann-dev libtbb-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,4 @@
+twin_module(twin_core)
+target_link_libraries(twin_core PUBLIC Eigen3::Eigen
+  PRIVATE TBB::tbb yaml-cpp nlohmann_json::nlohmann_json urdfdom::urdfdom_model assimp::assimp Threads::Threads)
+add_library(twin::core ALIAS twin_core)

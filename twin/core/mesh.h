@@ -1,0 +1,23 @@
+// Triangle meshes in metres: link geometry, clamps, harness sweeps, environment objects.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace twin {
+
+struct Mesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
+
+  bool empty() const { return triangles.empty(); }
+  Eigen::AlignedBox3d bounds() const;
+  double area() const;
+  void append(const Mesh& other);
+  void transform(const Eigen::Isometry3d& T);
+  Mesh transformed(const Eigen::Isometry3d& T) const;
+  void scale(const Eigen::Vector3d& s);
+};
+
+}  // namespace twin
