@@ -1,0 +1,1 @@
+# Generators for the project's own assets (the demo robot, clamp models).
