@@ -1,6 +1,8 @@
 // URDF -> RobotModel through urdfdom (behind robot_loader.cpp). Mesh references are resolved
 // relative to the URDF and, for package://NAME/..., under the search roots; every resolved path must
-// stay inside the URDF's folder or a search root (no "..", absolute or file:// escapes).
+// stay inside the URDF's folder or a search root (no "..", absolute or file:// escapes; the rules are
+// in mesh_path_resolver.h). Links and joints come out depth-first from the root, children in the
+// URDF's order; q follows the same walk. Axes are normalised; mimic chains are flattened.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +17,7 @@ namespace twin {
 struct RobotLoadOptions {
   // Roots for package:// and for absolute paths. TWIN_PACKAGE_PATH (colon-separated) is appended.
   std::vector<std::filesystem::path> search_roots;
+  // false: kinematics only, no geometry at all (mesh paths are not even resolved).
   bool load_meshes = true;
   // Visual meshes are loaded too (collision only when false): the fit may use either.
   bool load_visual = true;

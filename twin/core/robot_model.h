@@ -22,11 +22,13 @@ struct JointLimits {
   double velocity = 0.0;  // rad/s or m/s (URDF <limit velocity>)
   double effort = 0.0;
   // URDF has no acceleration limit; programs scale this (rad/s^2), which the loader sets from an
-  // optional <twin:acceleration> or defaults to 2 * velocity per second.
+  // optional <twin:acceleration value="..."/> child of the <joint> or defaults to 2 * velocity
+  // per second (0 for a continuous joint without <limit velocity>).
   double acceleration = 0.0;
 };
 
-// q_this = multiplier * q_source + offset; the source is a joint index.
+// q_this = multiplier * q_source + offset; the source is a joint index, always an actuated joint
+// (the loader flattens mimic-of-mimic chains into one multiplier and offset).
 struct Mimic {
   int joint = -1;
   double multiplier = 1.0;
@@ -69,13 +71,19 @@ struct RobotModel {
   std::vector<Joint> joints;  // parents before children (topological)
   int root_link = -1;
   std::vector<int> actuated_joints;  // joint indices in joint-vector (q) order
+  // Things the loader accepted but a user should know (a limit side defaulted to 0, a continuous
+  // joint without a velocity limit, ...). Each names the URDF element.
+  std::vector<std::string> load_warnings;
 
   int dof() const { return int(actuated_joints.size()); }
   int linkIndex(const std::string& name) const;   // -1 if absent
   int jointIndex(const std::string& name) const;  // -1 if absent
   std::vector<std::string> jointNames() const;    // actuated, in q order
-  // Joint positions of every moving joint (mimics resolved) from the actuated vector q.
+  // Joint positions of every moving joint (mimics resolved) from the actuated vector q; 0 for fixed
+  // joints. Throws InternalError if q.size() != dof().
   double jointPosition(int joint, const Eigen::VectorXd& q) const;
+  // Every moving joint, mimics included, within [lower - tolerance, upper + tolerance]; false if
+  // q.size() != dof() or q holds a non-finite value.
   bool withinLimits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
   // The links a joint moves (its child and everything below it).
   std::vector<int> linksBelow(int joint) const;
