@@ -18,11 +18,15 @@ function(twin_add_tests folder lib)
     get_filename_component(_name ${_t} NAME_WE)
     add_executable(${_name} ${_t})
     target_link_libraries(${_name} PRIVATE ${lib} twin_test_support)
-    add_dependencies(${_name} twin)
+    if("${folder}" STREQUAL "app")
+      add_dependencies(${_name} twin)  # end-to-end tests run the binary
+    endif()
     gtest_discover_tests(${_name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
       PROPERTIES LABELS ${folder})
   endforeach()
 endfunction()
 
 twin_add_tests(core twin_core)
+twin_add_tests(reconstruction twin_reconstruction)
+twin_add_tests(sim twin_sim)
 twin_add_tests(app twin_app)

@@ -39,6 +39,16 @@ struct ScanGrid {
   // rows*cols entries: index into the cloud, or kEmpty. Empty vector = not built.
   std::vector<std::int32_t> cell_to_point;
 
+  // The file's registration when it is not rigid (PTX matrices may scale, as PDAL's
+  // multiple-and-transform.ptx does): points were mapped to the world with it, and
+  // T_world_scanner holds its rigid part (rotation of the polar decomposition, same translation).
+  // Empty for rigid registrations, where T_world_scanner is the whole story.
+  std::optional<Eigen::Affine3d> registration;
+
+  // The map from scanner to world coordinates that the points went through.
+  Eigen::Affine3d worldFromScanner() const {
+    return registration ? *registration : Eigen::Affine3d(T_world_scanner.matrix());
+  }
   std::int64_t cellCount() const { return std::int64_t(rows) * cols; }
   std::int32_t pointAt(std::int32_t row, std::int32_t col) const {
     return cell_to_point[std::size_t(row) * std::size_t(cols) + std::size_t(col)];
@@ -61,6 +71,16 @@ struct CropRegion {
   bool active() const { return kind != Kind::kNone; }
 };
 
+// Which optional attributes a cloud (or a file) carries. grid_index = scan_index, row and col.
+struct PointAttributes {
+  bool colors = false;
+  bool intensity = false;
+  bool grid_index = false;
+  bool labels = false;
+  bool instances = false;
+  bool operator==(const PointAttributes&) const = default;
+};
+
 // Structure of arrays. Optional attributes are either empty or have size() entries.
 struct PointCloud {
   std::vector<Eigen::Vector3f> positions;
@@ -81,17 +101,29 @@ struct PointCloud {
   bool hasLabels() const { return !label.empty(); }
   bool hasInstances() const { return !instance.empty(); }
 
+  PointAttributes attributes() const;
+  // Resizes positions and exactly the attributes named (the others become empty). New attribute
+  // entries are zero; new positions are left for the caller to fill (no extra pass over memory).
+  // Keeps capacity, so chunked readers reuse their buffers.
+  void resize(std::size_t n, const PointAttributes& attributes);
+
   void reserve(std::size_t n);
+  // Removes all points and scans; keeps capacity.
   void clear();
-  // Appends all points of `other` (attributes must match: both have them or both do not); grids of
-  // `other` are appended with its scan indices shifted.
+  // Appends all points of `other` (attributes must match: both have them or both do not; an empty
+  // cloud without scans takes over the attributes of `other`); grids of `other` are appended with
+  // its scan indices shifted (and built grids with its point indices shifted).
+  // Throws InternalError on an attribute mismatch.
   void append(const PointCloud& other);
   // Copies the points whose indices are given, in that order; grids are rebuilt for them.
+  // Throws InternalError for an index >= size().
   PointCloud select(const std::vector<std::size_t>& indices) const;
 
   Eigen::AlignedBox3d bounds() const;
   PointCloud cropped(const CropRegion& region) const;
   // Recomputes every ScanGrid::cell_to_point from scan_index/row/col (after cropping, selecting).
+  // Without grid indices the grids are left unbuilt (cell_to_point empty). Throws InternalError if
+  // an index is out of range or two points claim the same cell.
   void rebuildGrids();
   // Throws InternalError if attribute sizes disagree or grid indices are out of range.
   void checkConsistent() const;
