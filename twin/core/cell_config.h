@@ -66,6 +66,8 @@ class StageParams {
   long line(std::string_view key) const;
   // Raw access for values that are lists or need their own checks; nullptr when absent.
   const ConfigNode* find(std::string_view key) const;
+  // The whole map, e.g. to copy the parameters into another cell file.
+  const ConfigNode& node() const { return node_; }
 
   double getDouble(std::string_view key, double fallback) const;
   std::int64_t getInt(std::string_view key, std::int64_t fallback) const;

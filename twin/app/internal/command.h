@@ -27,5 +27,6 @@ struct CommandSpec {
 // Each command_*.cpp defines one of these.
 CommandSpec infoCommand();
 CommandSpec convertCommand();
+CommandSpec synthCommand();
 
 }  // namespace twin::app

@@ -1,0 +1,35 @@
+// Geometry of the harnesses of a virtual cell: smooth centerlines through the waypoints a cell
+// gives, static routes laid onto a link's surface, branched trees, and tube surfaces with the few
+// millimetres of irregularity real corrugated dress packs show.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "twin/core/mesh.h"
+
+namespace twin::sim {
+
+// Centripetal Catmull-Rom spline through `waypoints` (it does not overshoot or form cusps, Yuksel
+// et al. 2011), resampled at equal arc length close to `spacing_m`; ends on the first and last
+// waypoint.
+std::vector<Eigen::Vector3d> smoothRoute(const std::vector<Eigen::Vector3d>& waypoints, double spacing_m);
+
+// Lays a route onto a surface: every sample moves to the nearest surface point plus
+// (radius + gap) along the outward direction, so the tube touches the link without entering it;
+// a few rounds of smoothing and re-snapping keep the path fair over edges.
+std::vector<Eigen::Vector3d> layOnSurface(const std::vector<Eigen::Vector3d>& path, double radius_m,
+                                          const Mesh& surface, double gap_m = 0.0005);
+
+// Resamples a polyline at equal arc length close to `spacing_m` (ends kept).
+std::vector<Eigen::Vector3d> resampleByLength(const std::vector<Eigen::Vector3d>& path, double spacing_m);
+
+double polylineLength(const std::vector<Eigen::Vector3d>& path);
+
+// A closed tube of radius radii[i] around path[i] whose surface deviates from the ideal cylinder by
+// up to about `irregularity_m` (smooth along the length plus fine ripple), deterministic for `seed`.
+Mesh irregularTube(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radii,
+                   double irregularity_m, std::uint64_t seed, int segments = 20);
+
+}  // namespace twin::sim
