@@ -43,7 +43,7 @@ Oracle parseWithStreams(const std::filesystem::path& file) {
   Oracle o;
   std::string line;
   auto nextLine = [&]() -> std::istringstream {
-    std::getline(in, line);
+    if (!std::getline(in, line)) line.clear();  // getline leaves `line` alone at the end
     std::istringstream ss(line);
     ss.imbue(std::locale::classic());
     return ss;
@@ -224,12 +224,13 @@ TEST(PtxSamples, CropWhileReadingEqualsFilteringAfterwards) {
   const PointCloud all = readPointCloud(file);
   const Eigen::Vector3d lo(636000, 849500, 400), hi(637000, 851000, 440);
   const CropRegion box = CropRegion::makeBox(lo, hi);
-  const CropRegion sphere = CropRegion::makeSphere(Eigen::Vector3d(636500, 850000, 430), 600);
+  const CropRegion sphere = CropRegion::makeSphere(Eigen::Vector3d(637000, 851000, 430), 1200);
   for (const CropRegion& r : {box, sphere}) {
     std::vector<std::size_t> keep;
     for (std::size_t i = 0; i < all.size(); ++i) {
       const Eigen::Vector3d p = all.positions[i].cast<double>();
-      const bool in = &r == &box ? (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()
+      const bool in = r.kind == CropRegion::Kind::kBox
+                          ? (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()
                                  : (p - r.center).squaredNorm() <= r.radius * r.radius;
       if (in) keep.push_back(i);
     }

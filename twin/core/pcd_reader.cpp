@@ -55,26 +55,26 @@ class PcdDecoder final : public PointDecoder {
     if (header_.data == PcdData::kBinaryCompressed) decompress();
   }
 
-  std::size_t decode(PointCloud& chunk, std::size_t max_points) override {
+  std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) override {
     const std::size_t n = std::size_t(std::min<std::uint64_t>(left_, max_points));
     chunk_first_ = next_;
-    chunk.resize(n, info_.attributes);
     if (n == 0) return 0;
+    out.resize(first + n, info_.attributes);
     if (header_.data == PcdData::kAscii) {
-      decodeAscii(chunk, n);
+      decodeAscii(out, first, n);
     } else if (header_.data == PcdData::kBinary) {
-      decodeBinary(chunk, n);
+      decodeBinary(out, first, n);
     } else {
       std::vector<FieldSlot> shifted = slots_;
       for (FieldSlot& s : shifted) s.offset += std::size_t(next_) * s.stride;
-      if (auto bad = decodeRecords(unpacked_.data(), n, shifted, false, chunk, 0)) report(*bad);
+      if (auto bad = decodeRecords(unpacked_.data(), n, shifted, false, out, first)) report(*bad);
     }
     if (organized_) {
       for (std::size_t i = 0; i < n; ++i) {
         const std::uint64_t g = next_ + i;
-        chunk.scan_index[i] = 0;
-        chunk.row[i] = std::int32_t(g / header_.width);
-        chunk.col[i] = std::int32_t(g % header_.width);
+        out.scan_index[first + i] = 0;
+        out.row[first + i] = std::int32_t(g / header_.width);
+        out.col[first + i] = std::int32_t(g % header_.width);
       }
     }
     left_ -= n;
@@ -214,7 +214,7 @@ class PcdDecoder final : public PointDecoder {
     source_.consume(sizes[0]);
   }
 
-  void decodeBinary(PointCloud& chunk, std::size_t n) {
+  void decodeBinary(PointCloud& out, std::size_t first, std::size_t n) {
     const std::size_t stride = header_.record_bytes;
     std::size_t done = 0;
     while (done < n) {
@@ -225,7 +225,7 @@ class PcdDecoder final : public PointDecoder {
         fail("point " + std::to_string(chunk_first_ + done) + " (byte " + std::to_string(source_.offset()) + ")",
              "point data", "a complete point of " + std::to_string(stride) + " bytes", "the end of the file");
       }
-      if (auto bad = decodeRecords(buf.data(), k, slots_, false, chunk, done)) {
+      if (auto bad = decodeRecords(buf.data(), k, slots_, false, out, first + done)) {
         bad->record += done;
         report(*bad);
       }
@@ -234,7 +234,7 @@ class PcdDecoder final : public PointDecoder {
     }
   }
 
-  void decodeAscii(PointCloud& chunk, std::size_t n) {
+  void decodeAscii(PointCloud& out, std::size_t first, std::size_t n) {
     chunk_lines_.resize(n);
     std::string_view line;
     std::string why;
@@ -261,8 +261,8 @@ class PcdDecoder final : public PointDecoder {
           const FieldSlot& s = slots_[std::size_t(slot)];
           const std::string_view tok = tokens_[t];
           if (s.field == PointField::kRgbPacked) {
-            storePackedRgb(tok, chunk, i);
-          } else if (!storeTextValue(s.field, s.type, tok, chunk, i, why)) {
+            storePackedRgb(tok, out, first + i, i);
+          } else if (!storeTextValue(s.field, s.type, tok, out, first + i, why)) {
             fail(placeOf(i), header_.fields[fi].name, why, quote(tok));
           }
         }
@@ -272,7 +272,7 @@ class PcdDecoder final : public PointDecoder {
   }
 
   // PCL writes packed rgb in ascii as the uint32 integer; older files print the float.
-  void storePackedRgb(std::string_view tok, PointCloud& chunk, std::size_t i) {
+  void storePackedRgb(std::string_view tok, PointCloud& out, std::size_t k, std::size_t i) {
     std::uint32_t bits = 0;
     if (parseNumber(tok, bits) != ParseStatus::kOk) {
       float f;
@@ -281,7 +281,7 @@ class PcdDecoder final : public PointDecoder {
       }
       std::memcpy(&bits, &f, 4);
     }
-    chunk.colors[i] = Rgb8{std::uint8_t(bits >> 16), std::uint8_t(bits >> 8), std::uint8_t(bits)};
+    out.colors[k] = Rgb8{std::uint8_t(bits >> 16), std::uint8_t(bits >> 8), std::uint8_t(bits)};
   }
 
   ByteSource source_;

@@ -37,17 +37,17 @@ class PlyDecoder final : public PointDecoder {
     if (!layout_.fixed) staging_.resize(layout_.stride);
   }
 
-  std::size_t decode(PointCloud& chunk, std::size_t max_points) override {
+  std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) override {
     const std::size_t n = std::size_t(std::min<std::uint64_t>(left_, max_points));
     chunk_first_ = next_;
-    chunk.resize(n, info_.attributes);
     if (n == 0) return 0;
+    out.resize(first + n, info_.attributes);
     if (header_.encoding == PlyEncoding::kAscii) {
-      decodeAscii(chunk, n);
+      decodeAscii(out, first, n);
     } else if (layout_.fixed) {
-      decodeFixed(chunk, n);
+      decodeFixed(out, first, n);
     } else {
-      decodeVariable(chunk, n);
+      decodeVariable(out, first, n);
     }
     left_ -= n;
     next_ += n;
@@ -186,7 +186,21 @@ class PlyDecoder final : public PointDecoder {
       }
       return;
     }
-    if (!layout_.fixed) return;  // walkRecord finds the end of variable-size records
+    if (!layout_.fixed) {
+      // Variable-size records: at least their scalars and list counts (walkRecord finds the rest).
+      std::uint64_t min_bytes = 0;
+      for (const PlyProperty& p : vertex_->properties) {
+        min_bytes += scalarSize(p.is_list ? p.count_type : p.type);
+      }
+      if (min_bytes > 0 && vertex_->count > remaining / min_bytes) {
+        fail(lineRef(long(vertex_->line)), "element vertex count",
+             "at most " + std::to_string(remaining / min_bytes) + " vertices of at least " +
+                 std::to_string(min_bytes) + " bytes in the " + std::to_string(remaining) +
+                 " bytes after the header",
+             std::to_string(vertex_->count));
+      }
+      return;
+    }
     const std::uint64_t stride = layout_.stride;
     if (stride == 0 || vertex_->count > std::numeric_limits<std::uint64_t>::max() / stride) {
       fail(lineRef(long(vertex_->line)), "element vertex count",
@@ -208,7 +222,7 @@ class PlyDecoder final : public PointDecoder {
     fail(placeOf(chunk_index), pointFieldName(bad.field), bad.expected, bad.found);
   }
 
-  void decodeFixed(PointCloud& chunk, std::size_t n) {
+  void decodeFixed(PointCloud& out, std::size_t first, std::size_t n) {
     const std::size_t stride = layout_.stride;
     std::size_t done = 0;
     while (done < n) {
@@ -221,7 +235,7 @@ class PlyDecoder final : public PointDecoder {
              "vertex data", "a complete vertex of " + std::to_string(stride) + " bytes",
              "the end of the file at byte " + std::to_string(source_.offset() + buf.size()));
       }
-      if (auto bad = decodeRecords(buf.data(), k, layout_.slots, swap_, chunk, done)) {
+      if (auto bad = decodeRecords(buf.data(), k, layout_.slots, swap_, out, first + done)) {
         report(*bad, done + bad->record);
       }
       source_.consume(k * stride);
@@ -229,19 +243,19 @@ class PlyDecoder final : public PointDecoder {
     }
   }
 
-  void decodeVariable(PointCloud& chunk, std::size_t n) {
+  void decodeVariable(PointCloud& out, std::size_t first, std::size_t n) {
     chunk_offsets_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       chunk_offsets_[i] = source_.offset();
       const std::size_t len = walkRecord(*vertex_, staging_.data(), "vertex " + std::to_string(chunk_first_ + i));
-      if (auto bad = decodeRecords(staging_.data(), 1, layout_.slots, swap_, chunk, i)) {
+      if (auto bad = decodeRecords(staging_.data(), 1, layout_.slots, swap_, out, first + i)) {
         report(*bad, i);
       }
       source_.consume(len);
     }
   }
 
-  void decodeAscii(PointCloud& chunk, std::size_t n) {
+  void decodeAscii(PointCloud& out, std::size_t first, std::size_t n) {
     chunk_lines_.resize(n);
     std::string_view line;
     std::string why;
@@ -270,7 +284,7 @@ class PlyDecoder final : public PointDecoder {
         const int slot = layout_.slot_of_property[p];
         if (slot >= 0) {
           const FieldSlot& s = layout_.slots[std::size_t(slot)];
-          if (!storeTextValue(s.field, s.type, tokens_[t], chunk, i, why)) {
+          if (!storeTextValue(s.field, s.type, tokens_[t], out, first + i, why)) {
             fail(placeOf(i), props[p].name, why, quote(tokens_[t].substr(0, 40)));
           }
         }

@@ -1,7 +1,10 @@
 #include "twin/core/point_io.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <limits>
 
 #include "twin/core/atomic_file.h"
@@ -59,31 +62,45 @@ std::string coordinatesText(const Eigen::Vector3f& p) {
 }  // namespace
 
 bool PointReader::next(PointCloud& chunk) {
+  // Decoded over the previous chunk's entries: same size, so no zero-filling between chunks.
+  chunk.scans.clear();
+  const bool more = fill(chunk, 0);
+  chunk.scans = decoder_->info().scans;
+  return more;
+}
+
+bool PointReader::appendNext(PointCloud& cloud) {
+  if (!cloud.empty() && cloud.attributes() != decoder_->info().attributes) {
+    throw InternalError("PointReader::appendNext: the cloud carries other attributes than the file");
+  }
+  return fill(cloud, cloud.size());
+}
+
+bool PointReader::fill(PointCloud& cloud, std::size_t first) {
   const PointFileInfo& info = decoder_->info();
   const std::string file = decoder_->path().string();
   for (;;) {
     const std::uint64_t missing_before = decoder_->missingCells();
-    const std::size_t n = decoder_->decode(chunk, options_.chunk_points);
+    const std::size_t n = decoder_->decode(cloud, first, options_.chunk_points);
     stats_.missing_cells = decoder_->missingCells();
     stats_.points_in_file += n + (stats_.missing_cells - missing_before);
     stats_.bytes = decoder_->bytesConsumed();
     if (n == 0) {
-      chunk.clear();
-      chunk.scans = info.scans;
+      cloud.resize(first, info.attributes);
       return false;
     }
     // Grid indices are checked against declared grids here, once for all formats; PTX decoders
     // produce them from the grid itself.
     const bool check_grid = info.attributes.grid_index && info.grids_declared;
     const bool crop = options_.crop.active();
-    std::size_t w = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3f& p = chunk.positions[i];
+    std::size_t w = first;
+    for (std::size_t i = first; i < first + n; ++i) {
+      const Eigen::Vector3f& p = cloud.positions[i];
       if (check_grid) {
-        const std::int32_t s = chunk.scan_index[i], r = chunk.row[i], c = chunk.col[i];
+        const std::int32_t s = cloud.scan_index[i], r = cloud.row[i], c = cloud.col[i];
         if (std::size_t(s) >= info.scans.size() || r < 0 || c < 0 ||
             r >= info.scans[std::size_t(s)].rows || c >= info.scans[std::size_t(s)].cols) {
-          throw InputError(file, decoder_->placeOf(i), "scan/row/col",
+          throw InputError(file, decoder_->placeOf(i - first), "scan/row/col",
                            "a cell of the declared grids (" + std::to_string(info.scans.size()) +
                                " scans)",
                            "scan " + std::to_string(s) + " row " + std::to_string(r) + " col " +
@@ -92,7 +109,7 @@ bool PointReader::next(PointCloud& chunk) {
       }
       if (!p.allFinite()) {
         if (options_.reject_non_finite) {
-          throw InputError(file, decoder_->placeOf(i), "coordinates", "finite x y z",
+          throw InputError(file, decoder_->placeOf(i - first), "coordinates", "finite x y z",
                            coordinatesText(p));
         }
         ++stats_.non_finite_dropped;
@@ -103,21 +120,20 @@ bool PointReader::next(PointCloud& chunk) {
         continue;
       }
       if (w != i) {
-        chunk.positions[w] = p;
-        moveEntry(chunk.colors, i, w);
-        moveEntry(chunk.intensity, i, w);
-        moveEntry(chunk.scan_index, i, w);
-        moveEntry(chunk.row, i, w);
-        moveEntry(chunk.col, i, w);
-        moveEntry(chunk.label, i, w);
-        moveEntry(chunk.instance, i, w);
+        cloud.positions[w] = p;
+        moveEntry(cloud.colors, i, w);
+        moveEntry(cloud.intensity, i, w);
+        moveEntry(cloud.scan_index, i, w);
+        moveEntry(cloud.row, i, w);
+        moveEntry(cloud.col, i, w);
+        moveEntry(cloud.label, i, w);
+        moveEntry(cloud.instance, i, w);
       }
       ++w;
     }
-    if (w != n) chunk.resize(w, info.attributes);
-    stats_.points_kept += w;
-    chunk.scans = info.scans;
-    if (w > 0) return true;
+    if (w != first + n) cloud.resize(w, info.attributes);
+    stats_.points_kept += w - first;
+    if (w > first) return true;
   }
 }
 
@@ -176,9 +192,34 @@ void buildGrids(PointCloud& cloud, const std::string& file) {
   }
 }
 
+// Reserved memory is faulted in page by page as points arrive; with 4 KiB pages on this VM that
+// cost more than the decoding (about a third of a 10M-point read, measured with perf). Asking for
+// transparent huge pages (honoured in the common THP "madvise" mode) cuts the faults 512-fold.
+void adviseHugePages(const void* data, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  if (bytes < 2 * kHuge) return;
+  const auto a = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t begin = (a + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (a + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint
+}
+
 template <typename T>
 void reserveIf(std::vector<T>& v, bool present, std::size_t n) {
-  if (present) v.reserve(n);
+  if (!present) return;
+  v.reserve(n);
+  adviseHugePages(v.data(), v.capacity() * sizeof(T));
+}
+
+void reserveCloud(PointCloud& cloud, const PointAttributes& a, std::size_t n) {
+  reserveIf(cloud.positions, true, n);
+  reserveIf(cloud.colors, a.colors, n);
+  reserveIf(cloud.intensity, a.intensity, n);
+  reserveIf(cloud.scan_index, a.grid_index, n);
+  reserveIf(cloud.row, a.grid_index, n);
+  reserveIf(cloud.col, a.grid_index, n);
+  reserveIf(cloud.label, a.labels, n);
+  reserveIf(cloud.instance, a.instances, n);
 }
 
 }  // namespace
@@ -190,27 +231,23 @@ PointCloud readPointCloud(const std::filesystem::path& file, const PointReadOpti
   PointCloud cloud;
   if (info.declared_points && !options.crop.active()) {
     // Decoders have checked the declared count against the file size, so this is not a bomb.
-    const auto n = static_cast<std::size_t>(*info.declared_points);
-    const PointAttributes& a = info.attributes;
-    cloud.positions.reserve(n);
-    reserveIf(cloud.colors, a.colors, n);
-    reserveIf(cloud.intensity, a.intensity, n);
-    reserveIf(cloud.scan_index, a.grid_index, n);
-    reserveIf(cloud.row, a.grid_index, n);
-    reserveIf(cloud.col, a.grid_index, n);
-    reserveIf(cloud.label, a.labels, n);
-    reserveIf(cloud.instance, a.instances, n);
+    reserveCloud(cloud, info.attributes, static_cast<std::size_t>(*info.declared_points));
   }
-  PointCloud chunk;
-  while (reader->next(chunk)) {
-    if (info.attributes.grid_index &&
-        cloud.size() + chunk.size() > std::size_t(std::numeric_limits<std::int32_t>::max())) {
-      throw InputError(file.string(), "kept point " + std::to_string(cloud.size() + chunk.size()),
-                       "points", "at most 2^31-1 points in a cloud with scan grids",
-                       "more (crop the file)");
+  bool estimated = info.declared_points.has_value() || options.crop.active();
+  while (reader->appendNext(cloud)) {
+    if (!estimated) {
+      // Text files declare no count: after the first chunk, reserve what the rest of the file
+      // will hold at the same bytes per point (+5%), so the cloud is not regrown and recopied.
+      estimated = true;
+      const std::uint64_t used = std::max<std::uint64_t>(1, reader->stats().bytes);
+      reserveCloud(cloud, info.attributes,
+                   std::size_t(double(cloud.size()) * double(info.file_bytes) / double(used) * 1.05));
     }
-    chunk.scans.clear();
-    cloud.append(chunk);
+    if (info.attributes.grid_index &&
+        cloud.size() > std::size_t(std::numeric_limits<std::int32_t>::max())) {
+      throw InputError(file.string(), "kept point " + std::to_string(cloud.size()), "points",
+                       "at most 2^31-1 points in a cloud with scan grids", "more (crop the file)");
+    }
     if (progress) progress(reader->stats().bytes, info.file_bytes);
   }
   cloud.scans = info.scans;

@@ -7,7 +7,7 @@
 // chunks and rebuilds the scan grids (cell -> index into the kept points).
 //
 // Grid scans outside PTX: PLY and PCD files written here carry the grid of every scan in header
-// comments ("twin_scan ...", see internal/point_scan_comments.h) and per-point int properties
+// comments ("twin_scan ...", see internal/point_scan_pose.h) and per-point int properties
 // scan/row/col, so a cloud survives a round trip with its grids. Files with scan/row/col but no
 // such comments get grids just large enough for their indices, with identity poses.
 #pragma once
@@ -89,8 +89,15 @@ class PointReader {
   // refers to them. Returns false, with `chunk` empty, at the end of the file. Throws InputError on
   // bad input, naming the file and the place (line, byte, vertex, point).
   bool next(PointCloud& chunk);
+  // Appends the next kept points (at least one, at most chunk_points per call) to `cloud`, which
+  // is empty or carries this file's attributes; decodes straight into it (no chunk copy). Leaves
+  // cloud.scans alone. Returns false, appending nothing, at the end of the file.
+  bool appendNext(PointCloud& cloud);
 
  private:
+  // Decodes, filters and crops the next points into cloud[first...]; shrinks it to first at the end.
+  bool fill(PointCloud& cloud, std::size_t first);
+
   std::unique_ptr<pointio::PointDecoder> decoder_;
   PointReadOptions options_;
   PointReadStats stats_;

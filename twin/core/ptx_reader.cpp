@@ -7,6 +7,7 @@
 // scanner frame; "0 0 0" marks a cell without a return. The matrix convention follows PDAL's
 // readers.ptx (its complex-transform.ptx sample: the last matrix line is the translation and
 // equals the scanner position line; the first three equal the axis lines), so world = M^T * [p 1].
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -47,11 +48,16 @@ class PtxDecoder final : public PointDecoder {
     info_.attributes.colors = columns_ == 7;
   }
 
-  std::size_t decode(PointCloud& chunk, std::size_t max_points) override {
-    chunk.resize(max_points, info_.attributes);
-    chunk_lines_.resize(max_points);
+  std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) override {
+    // Grown as points arrive: a small file does not pay for a full chunk.
+    std::size_t room = 0;
     std::size_t n = 0;
     while (n < max_points) {
+      if (n == room) {
+        room = std::min(max_points, std::max<std::size_t>(4096, 2 * room));
+        out.resize(first + room, info_.attributes);
+        chunk_lines_.resize(room);
+      }
       if (cells_left_ == 0 && !readScanHeader()) break;
       if (!pending_) {
         if (!nextContentLine()) {
@@ -62,9 +68,9 @@ class PtxDecoder final : public PointDecoder {
         splitBlank(line_, tokens_);
       }
       pending_ = false;
-      if (decodePoint(chunk, n)) ++n;
+      if (decodePoint(out, first + n, n)) ++n;
     }
-    chunk.resize(n, info_.attributes);
+    out.resize(first + n, info_.attributes);
     return n;
   }
 
@@ -115,7 +121,7 @@ class PtxDecoder final : public PointDecoder {
       const ParseStatus st = parseNumber(tokens_[i], v[i]);
       if (st != ParseStatus::kOk || !std::isfinite(v[i])) {
         fail(lineRef(long(lines_.lineNumber())), what, "a finite number",
-             describeBadNumber(tokens_[i], st == ParseStatus::kOk ? ParseStatus::kOutOfRange : st));
+             st == ParseStatus::kOk ? quote(tokens_[i]) : describeBadNumber(tokens_[i], st));
       }
     }
   }
@@ -126,12 +132,12 @@ class PtxDecoder final : public PointDecoder {
     pending_header_line_ = true;
     const int next_scan = scan_ + 1;
     const std::string s = "scan " + std::to_string(next_scan);
-    header_line_ = lines_.lineNumber();
+    const std::uint64_t header_line = lines_.lineNumber();  // header_line_ still names the last scan
     double cols = 0, rows = 0, pos[3], axes[9], m[16];
     readCount(cols, s + " column count");
     readCount(rows, s + " row count");
     if (cols * rows > double(std::numeric_limits<std::int32_t>::max())) {
-      fail(lineRef(long(header_line_)), s + " grid size", "columns x rows < 2^31",
+      fail(lineRef(long(header_line)), s + " grid size", "columns x rows < 2^31",
            std::to_string(std::int64_t(cols)) + " x " + std::to_string(std::int64_t(rows)));
     }
     headerNumbers(pos, 3, s + " scanner position");
@@ -158,12 +164,13 @@ class PtxDecoder final : public PointDecoder {
       for (int a = 0; a < 3; ++a) worst = std::max(worst, std::abs(axes[3 * a + i] - world_from_scanner(i, a)));
     }
     if (worst > 1e-4) {
-      info_.notes.push_back(s + " (" + lineRef(long(header_line_)) +
+      info_.notes.push_back(s + " (" + lineRef(long(header_line)) +
                             "): the scanner position/axis lines differ from the registration "
                             "matrix; the matrix is applied to the points");
     }
     info_.scans.push_back(std::move(grid));
     scan_ = next_scan;
+    header_line_ = header_line;
     cell_ = 0;
     cells_left_ = std::uint64_t(cols) * std::uint64_t(rows);
     rows_ = std::uint64_t(rows);
@@ -196,7 +203,8 @@ class PtxDecoder final : public PointDecoder {
     v = double(n);
   }
 
-  bool decodePoint(PointCloud& chunk, std::size_t n) {
+  // Point k of `out`, raw point n of this decode.
+  bool decodePoint(PointCloud& out, std::size_t k_out, std::size_t n) {
     const std::uint64_t line = lines_.lineNumber();
     if (tokens_.size() != columns_) {
       std::string expected = columns_ == 0 ? kPointForm : std::to_string(columns_) + " numbers like the first point line";
@@ -207,7 +215,7 @@ class PtxDecoder final : public PointDecoder {
     double p[3];
     for (int a = 0; a < 3; ++a) {
       const ParseStatus st = parseNumber(tokens_[std::size_t(a)], p[a]);
-      if (st != ParseStatus::kOk) fail(lineRef(long(line)), pointWhat() + " xyz"[a + 1], "a number", describeBadNumber(tokens_[std::size_t(a)], st));
+      if (st != ParseStatus::kOk) fail(lineRef(long(line)), pointWhat() + ' ' + "xyz"[a], "a number", describeBadNumber(tokens_[std::size_t(a)], st));
     }
     const std::uint64_t k = cell_++;
     --cells_left_;
@@ -224,18 +232,18 @@ class PtxDecoder final : public PointDecoder {
         fail(lineRef(long(line)), pointWhat(), "world coordinates within float range", std::to_string(w[a]));
       }
     }
-    chunk.positions[n] = w.cast<float>();
-    chunk.intensity[n] = intensity;
-    chunk.scan_index[n] = scan_;
-    chunk.row[n] = std::int32_t(k % rows_);
-    chunk.col[n] = std::int32_t(k / rows_);
+    out.positions[k_out] = w.cast<float>();
+    out.intensity[k_out] = intensity;
+    out.scan_index[k_out] = scan_;
+    out.row[k_out] = std::int32_t(k % rows_);
+    out.col[k_out] = std::int32_t(k / rows_);
     if (columns_ == 7) {
       for (int c = 0; c < 3; ++c) {
         std::int64_t v = -1;
         if (parseNumber(tokens_[std::size_t(4 + c)], v) != ParseStatus::kOk || v < 0 || v > 255) {
           fail(lineRef(long(line)), pointWhat() + " colour", "an integer in 0..255", quote(tokens_[std::size_t(4 + c)]));
         }
-        chunk.colors[n][std::size_t(c)] = std::uint8_t(v);
+        out.colors[k_out][std::size_t(c)] = std::uint8_t(v);
       }
     }
     chunk_lines_[n] = line;

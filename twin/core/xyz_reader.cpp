@@ -76,11 +76,16 @@ class XyzDecoder final : public PointDecoder {
     pending_ = true;
   }
 
-  std::size_t decode(PointCloud& chunk, std::size_t max_points) override {
-    chunk.resize(max_points, info_.attributes);
-    chunk_lines_.resize(max_points);
+  std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) override {
+    // Grown as points arrive: a small file does not pay for a full chunk.
+    std::size_t room = 0;
     std::size_t n = 0;
     while (n < max_points) {
+      if (n == room) {
+        room = std::min(max_points, std::max<std::size_t>(4096, 2 * room));
+        out.resize(first + room, info_.attributes);
+        chunk_lines_.resize(room);
+      }
       if (!pending_) {
         if (!nextDataLine()) break;
         split();
@@ -88,10 +93,10 @@ class XyzDecoder final : public PointDecoder {
       pending_ = false;
       if (tokens_.size() != columns_.size()) mismatch(first_data_line_);
       chunk_lines_[n] = lines_.lineNumber();
-      for (std::size_t c = 0; c < columns_.size(); ++c) store(columns_[c], tokens_[c], chunk, n);
+      for (std::size_t c = 0; c < columns_.size(); ++c) store(columns_[c], tokens_[c], out, first + n);
       ++n;
     }
-    chunk.resize(n, info_.attributes);
+    out.resize(first + n, info_.attributes);
     return n;
   }
 
@@ -168,8 +173,12 @@ class XyzDecoder final : public PointDecoder {
 
   void store(Column c, std::string_view tok, PointCloud& chunk, std::size_t n) {
     auto bad = [&](const char* field, const std::string& expected, ParseStatus st) {
-      std::string found = describeBadNumber(tok, st);
-      if (comma_ && std::any_of(tok.begin(), tok.end(), isBlank)) found += " (a decimal comma?)";
+      std::string found;
+      if (comma_ && std::any_of(tok.begin(), tok.end(), isBlank)) {
+        found = quote(tok) + " (a decimal comma? this file separates fields with commas)";
+      } else {
+        found = st == ParseStatus::kOk ? quote(tok) : describeBadNumber(tok, st);
+      }
       fail(lineRef(long(lines_.lineNumber())), field, expected, found);
     };
     switch (c) {

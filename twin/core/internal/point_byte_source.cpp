@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -27,7 +28,9 @@ ByteSource::ByteSource(const std::filesystem::path& path, std::size_t block_byte
   file_size_ = static_cast<std::uint64_t>(st.st_size);
   // Sequential access: let the kernel read ahead aggressively.
   ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
-  buffer_.resize(block_bytes < 4096 ? 4096 : block_bytes);
+  // Small files get a small buffer (peek grows it when a request needs more).
+  const std::uint64_t want = std::min<std::uint64_t>(block_bytes, file_size_ + 1);
+  buffer_.resize(std::size_t(std::max<std::uint64_t>(want, 4096)));
 }
 
 ByteSource::~ByteSource() {

@@ -21,11 +21,13 @@ class PointDecoder {
   const std::filesystem::path& path() const { return path_; }
   const PointFileInfo& info() const { return info_; }
 
-  // Replaces the contents of `chunk` with up to max_points raw points (chunk.resize with
-  // info().attributes; chunk.scans is left alone). Returns their count; 0 only at the end of the
-  // file (a decoder skips over runs of PTX missing cells itself).
-  virtual std::size_t decode(PointCloud& chunk, std::size_t max_points) = 0;
-  // Where raw point i of the last decode() sits: "line 12", "vertex 7 (byte 1234)".
+  // Appends up to max_points raw points to `out` from index `first` on (out.resize(first + n,
+  // info().attributes); out.scans is left alone), decoding straight into the cloud the caller
+  // keeps. Returns n; 0 only at the end of the file (a decoder skips over runs of PTX missing cells
+  // itself).
+  virtual std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) = 0;
+  // Where raw point i (counted from `first`) of the last decode() sits: "line 12",
+  // "vertex 7 (byte 1234)".
   virtual std::string placeOf(std::size_t i) const = 0;
   virtual std::uint64_t bytesConsumed() const = 0;
   std::uint64_t missingCells() const { return missing_cells_; }

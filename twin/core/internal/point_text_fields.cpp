@@ -18,6 +18,7 @@ std::string quote(std::string_view text, std::size_t max) {
 std::string describeBadNumber(std::string_view field, ParseStatus status) {
   std::string text = quote(field);
   if (status == ParseStatus::kOutOfRange) return text + " (out of range)";
+  if (!field.empty() && field.front() == '-') return text + " (negative)";
   if (field.find(',') != std::string_view::npos) return text + " (a decimal comma?)";
   return text + " (not a number)";
 }
