@@ -41,7 +41,7 @@ class VoxelGrid {
       for (int k = k0; k <= k1; ++k)
         for (int j = j0; j <= j1; ++j) columns[static_cast<std::size_t>(k) * n_[1] + j].push_back(t);
     }
-    std::vector<double> hits;
+    std::vector<std::pair<double, int>> hits;
     for (int k = 0; k < n_[2]; ++k) {
       for (int j = 0; j < n_[1]; ++j) {
         // A tiny irrational offset keeps column rays off vertices and edges of axis-aligned meshes.
@@ -52,18 +52,24 @@ class VoxelGrid {
           const Vec3& a = v[tris[t][0]];
           const Vec3& b = v[tris[t][1]];
           const Vec3& c = v[tris[t][2]];
-          // Barycentric coordinates of (y, z) in the yz projection.
+          // Barycentric coordinates of (y, z) in the yz projection; the sign of d is the sign of
+          // the normal's x component: the ray (+x) leaves the solid through faces with d > 0.
           const double d = (b.y() - a.y()) * (c.z() - a.z()) - (c.y() - a.y()) * (b.z() - a.z());
           if (std::abs(d) < 1e-300) continue;
           const double u = ((y - a.y()) * (c.z() - a.z()) - (c.y() - a.y()) * (z - a.z())) / d;
           const double w = ((b.y() - a.y()) * (z - a.z()) - (y - a.y()) * (b.z() - a.z())) / d;
           if (u < 0.0 || w < 0.0 || u + w > 1.0) continue;
-          hits.push_back(a.x() + u * (b.x() - a.x()) + w * (c.x() - a.x()));
+          hits.emplace_back(a.x() + u * (b.x() - a.x()) + w * (c.x() - a.x()), d > 0.0 ? -1 : 1);
         }
+        // Winding number along the column (enter +1, leave -1): inside where it is positive, so
+        // that overlapping closed shells (meshes appended from primitives) count as one solid.
         std::sort(hits.begin(), hits.end());
-        for (std::size_t h = 0; h + 1 < hits.size(); h += 2) {
-          const int i0 = std::max(0, static_cast<int>(std::ceil((hits[h] - lo_.x()) / size_ - 0.5)));
-          const int i1 = std::min(n_[0] - 1, static_cast<int>(std::floor((hits[h + 1] - lo_.x()) / size_ - 0.5)));
+        int winding = 0;
+        for (std::size_t h = 0; h + 1 < hits.size(); ++h) {
+          winding += hits[h].second;
+          if (winding <= 0) continue;
+          const int i0 = std::max(0, static_cast<int>(std::ceil((hits[h].first - lo_.x()) / size_ - 0.5)));
+          const int i1 = std::min(n_[0] - 1, static_cast<int>(std::floor((hits[h + 1].first - lo_.x()) / size_ - 0.5)));
           for (int i = i0; i <= i1; ++i) inside[index(i, j, k)] = 1;
         }
       }
@@ -79,6 +85,8 @@ class VoxelGrid {
               sum_[sindex(i + 1, j, k)] + sum_[sindex(i, j, k)];
         }
   }
+
+  double totalVolume() const { return static_cast<double>(sum_.back()) * size_ * size_ * size_; }
 
   // Volume of the inside voxels whose centres lie in the box.
   double volumeIn(const Box& box) const {
@@ -108,16 +116,17 @@ class VoxelGrid {
   std::vector<long long> sum_;
 };
 
-// Ray parity test, the majority of three skew directions (robust to a ray grazing an edge).
+// Inside test by the winding number along a ray (signed crossings), the majority of three skew
+// directions (robust to a ray grazing an edge); overlapping shells count as one solid.
 bool insideSolid(const Vec3& p, const std::vector<Vec3>& v, const std::vector<Eigen::Vector3i>& tris) {
   static const std::array<Vec3, 3> dirs = {Vec3(0.5773, 0.5774, 0.5775).normalized(),
                                            Vec3(-0.6123, 0.3711, 0.6981).normalized(),
                                            Vec3(0.2213, -0.8312, 0.5101).normalized()};
   int votes = 0;
   for (const Vec3& d : dirs) {
-    int crossings = 0;
+    int winding = 0;
     for (const auto& t : tris) {
-      // Moller-Trumbore.
+      // Moller-Trumbore; det < 0 when the ray enters through an outward face.
       const Vec3 e1 = v[t[1]] - v[t[0]], e2 = v[t[2]] - v[t[0]];
       const Vec3 pv = d.cross(e2);
       const double det = e1.dot(pv);
@@ -128,9 +137,9 @@ bool insideSolid(const Vec3& p, const std::vector<Vec3>& v, const std::vector<Ei
       const Vec3 qv = tv.cross(e1);
       const double w = d.dot(qv) / det;
       if (w < 0.0 || u + w > 1.0) continue;
-      if (e2.dot(qv) / det > 0.0) ++crossings;
+      if (e2.dot(qv) / det > 0.0) winding += det < 0.0 ? 1 : -1;  // a face left ahead: p inside
     }
-    votes += crossings % 2;
+    votes += winding > 0 ? 1 : 0;
   }
   return votes >= 2;
 }
@@ -195,12 +204,14 @@ class Decomposer {
       clipToBox({v_[t_[ti][0]], v_[t_[ti][1]], v_[t_[ti][2]]}, box, pts);
       if (pts.size() > before) r.tris.push_back(ti);
     }
-    if (pts.empty()) return r;
+    // Box corners inside the solid are extreme points of the region's solid too (a box wholly
+    // inside the solid has no clipped surface at all).
     for (int c = 0; c < 8; ++c) {
       const Vec3 corner((c & 1) ? box.max().x() : box.min().x(), (c & 2) ? box.max().y() : box.min().y(),
                         (c & 4) ? box.max().z() : box.min().z());
       if (insideSolid(corner, v_, t_)) pts.push_back(corner);
     }
+    if (pts.empty()) return r;
     r.hull = convexHullMesh(pts);
     if (r.hull.empty()) {  // flat or degenerate: keep the points as a (flat) piece anyway
       r.hull.vertices = pts;
@@ -210,7 +221,10 @@ class Decomposer {
     return r;
   }
 
-  std::vector<Region> run(double mesh_volume, int& splits, bool& capped) const {
+  double solidVolume() const { return grid_->totalVolume(); }
+
+  std::vector<Region> run(int& splits, bool& capped) const {
+    const double mesh_volume = std::max(grid_->totalVolume(), 1e-300);
     std::vector<int> all(t_.size());
     for (int i = 0; i < static_cast<int>(all.size()); ++i) all[i] = i;
     std::vector<Region> regions{make(bounds_, all)};
@@ -280,6 +294,8 @@ Mesh convexHullMesh(const std::vector<Vec3>& points) {
   btConvexHullComputer hc;
   hc.compute(coords.data(), 3 * static_cast<int>(sizeof(double)), static_cast<int>(points.size()), 0.0, 0.0);
   if (hc.vertices.size() < 4 || hc.faces.size() < 4) return out;
+  // Bullet's hull works on a grid of 10216 steps per axis; its (rounded) vertices are kept: the
+  // faces are then exactly planar and convex, and every input point lies within about one step.
   for (int i = 0; i < hc.vertices.size(); ++i) {
     out.vertices.emplace_back(hc.vertices[i].x(), hc.vertices[i].y(), hc.vertices[i].z());
   }
@@ -292,6 +308,7 @@ Mesh convexHullMesh(const std::vector<Vec3>& points) {
       e = e->getNextEdgeOfFace();
     }
   }
+  // Bullet's faces run counter-clockwise seen from outside; the check guards the convention.
   if (out.signedVolume() < 0.0) out.flipOrientation();
   if (!(out.signedVolume() > 0.0)) return Mesh{};
   return out;
@@ -306,36 +323,80 @@ ConvexPiecesResult convexPieces(const Mesh& mesh, const ConvexPiecesParams& para
   for (const auto& t : mesh.triangles) {
     if (t.minCoeff() < 0 || t.maxCoeff() >= nv) throw std::invalid_argument("convexPieces: index out of range");
   }
-  // Principal axes of the vertices: link meshes are boxes, cylinders and bent arms whose natural cut
-  // planes are perpendicular to these axes.
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3& p : mesh.vertices) mean += p;
-  mean /= nv;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : mesh.vertices) cov += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  Eigen::Matrix3d R = eig.eigenvectors();
-  if (R.determinant() < 0) R.col(0) = -R.col(0);
-  if (!R.allFinite()) R.setIdentity();
-  std::vector<Vec3> local(mesh.vertices.size());
-  for (int i = 0; i < nv; ++i) local[i] = R.transpose() * (mesh.vertices[i] - mean);
-
   ConvexPiecesResult result;
   result.mesh_volume = mesh.signedVolume();
-  Decomposer dec(local, mesh.triangles, params);
-  const std::vector<Region> regions =
-      dec.run(std::max(std::abs(result.mesh_volume), 1e-300), result.splits, result.reached_max_pieces);
-  Eigen::Isometry3d back = Eigen::Isometry3d::Identity();
-  back.linear() = R;
-  back.translation() = mean;
-  for (const Region& r : regions) {
-    ConvexPiece piece;
-    piece.hull = r.hull.transformed(back);
-    piece.hull_volume = r.hull_volume;
-    piece.solid_volume = r.solid_volume;
-    result.hull_volume_sum += r.hull_volume;
-    result.max_concavity = std::max(result.max_concavity, r.concavity());
-    result.pieces.push_back(std::move(piece));
+  // Connected components (by shared vertices) are decomposed on their own: meshes appended from
+  // primitives are mostly convex parts, and a component's voxel grid fits it tightly.
+  std::vector<int> parent(nv);
+  for (int i = 0; i < nv; ++i) parent[i] = i;
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const auto& t : mesh.triangles) {
+    for (int k = 1; k < 3; ++k) {
+      const int a = find(t[0]), b = find(t[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<int> component_of(nv, -1), roots;
+  std::vector<std::vector<Eigen::Vector3i>> component_tris;
+  for (const auto& t : mesh.triangles) {
+    const int root = find(t[0]);
+    if (component_of[root] < 0) {
+      component_of[root] = static_cast<int>(component_tris.size());
+      component_tris.emplace_back();
+    }
+    component_tris[component_of[root]].push_back(t);
+  }
+  for (const std::vector<Eigen::Vector3i>& tris : component_tris) {
+    // Compact vertices of this component.
+    std::vector<int> local_index(nv, -1);
+    std::vector<Vec3> verts;
+    std::vector<Eigen::Vector3i> local_tris;
+    for (const auto& t : tris) {
+      Eigen::Vector3i lt;
+      for (int k = 0; k < 3; ++k) {
+        if (local_index[t[k]] < 0) {
+          local_index[t[k]] = static_cast<int>(verts.size());
+          verts.push_back(mesh.vertices[t[k]]);
+        }
+        lt[k] = local_index[t[k]];
+      }
+      local_tris.push_back(lt);
+    }
+    // Principal axes of the vertices: link parts are boxes, cylinders and bent arms whose natural
+    // cut planes are perpendicular to these axes.
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& p : verts) mean += p;
+    mean /= static_cast<double>(verts.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Vec3& p : verts) cov += (p - mean) * (p - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    Eigen::Matrix3d R = eig.eigenvectors();
+    if (!R.allFinite()) R.setIdentity();
+    if (R.determinant() < 0) R.col(0) = -R.col(0);
+    for (Vec3& p : verts) p = R.transpose() * (p - mean);
+    Decomposer dec(verts, local_tris, params);
+    int splits = 0;
+    bool capped = false;
+    const std::vector<Region> regions = dec.run(splits, capped);
+    result.splits += splits;
+    result.reached_max_pieces = result.reached_max_pieces || capped;
+    Eigen::Isometry3d back = Eigen::Isometry3d::Identity();
+    back.linear() = R;
+    back.translation() = mean;
+    for (const Region& r : regions) {
+      ConvexPiece piece;
+      piece.hull = r.hull.transformed(back);
+      piece.hull_volume = r.hull_volume;
+      piece.solid_volume = r.solid_volume;
+      result.hull_volume_sum += r.hull_volume;
+      if (r.solid_volume >= params.min_piece_fraction * dec.solidVolume()) {
+        result.max_concavity = std::max(result.max_concavity, r.concavity());
+      }
+      result.pieces.push_back(std::move(piece));
+    }
   }
   return result;
 }

@@ -4,11 +4,12 @@
 // centimetres off (LIBRARY_NOTES, "Bullet soft-body ropes"). So every collider becomes a set of
 // convex hulls.
 //
-// Method (a small relative of hierarchical approximate convex decomposition): the mesh is put in its
-// principal-axes frame; a region box starts as the whole bounding box. The region's piece is the
+// Method (a small relative of hierarchical approximate convex decomposition): each connected
+// component of the mesh is decomposed on its own, in its principal-axes frame; a region box starts as the whole bounding box. The region's piece is the
 // convex hull of the mesh clipped to the box (clipped triangle polygons plus the box corners that lie
 // inside the solid). Its concavity is 1 - V_solid / V_hull, where V_solid is measured on an inside/
-// outside voxel grid (ray parity along the grid's columns). The piece with the largest excess volume
+// outside voxel grid (winding number along the grid's columns, so that overlapping closed shells,
+// as in meshes appended from primitives, count as one solid). The piece with the largest excess volume
 // V_hull - V_solid is split by the axis-aligned plane (3 axes x 3 positions tried) that gives the
 // smallest total hull volume, until every piece is convex enough or max_pieces is reached.
 // The union of the pieces covers the mesh: every point of the solid lies in some piece.
@@ -22,7 +23,7 @@
 namespace twin::sim {
 
 struct ConvexPiecesParams {
-  int max_pieces = 24;
+  int max_pieces = 24;                // per connected component
   double max_concavity = 0.08;       // accepted 1 - V_solid / V_hull of one piece
   int voxels_along_longest = 48;     // resolution of the voxel grid that measures V_solid
   double min_piece_fraction = 0.005;  // pieces with less of the mesh volume are not split further
@@ -36,9 +37,9 @@ struct ConvexPiece {
 
 struct ConvexPiecesResult {
   std::vector<ConvexPiece> pieces;
-  double mesh_volume = 0.0;      // signedVolume() of the input
-  double hull_volume_sum = 0.0;  // sum of the pieces' hull volumes (>= mesh volume)
-  double max_concavity = 0.0;    // worst piece
+  double mesh_volume = 0.0;      // signedVolume() of the input (overlapping shells count twice)
+  double hull_volume_sum = 0.0;  // sum of the pieces' hull volumes
+  double max_concavity = 0.0;    // worst piece above min_piece_fraction
   int splits = 0;
   bool reached_max_pieces = false;
 };
@@ -49,7 +50,9 @@ struct ConvexPiecesResult {
 ConvexPiecesResult convexPieces(const Mesh& mesh, const ConvexPiecesParams& params = {});
 
 // The convex hull of a point set as a closed mesh with outward CCW triangles (empty for fewer
-// than 4 points in general position).
+// than 4 points in general position). Bullet's hull computer (Preparata-Hong) rounds the points to
+// a grid of 10216 steps per axis of their bounding box, so the hull is exact to about 1e-4 of the
+// extent (0.1 mm on a 1 m link, well inside the contact margin).
 Mesh convexHullMesh(const std::vector<Eigen::Vector3d>& points);
 
 }  // namespace twin::sim

@@ -71,7 +71,12 @@ struct RopeData {
   std::unique_ptr<btSoftBody> body;
   double rest = 0.0;
   std::vector<Pin> pins;
+  int first_free = 0, last_free = 0;
+  std::vector<double> mass;  // per node, kg
+  double bending_k = 0.0;    // EI / l^3
+  // Factorised for one step length; rebuilt when step() uses another.
   std::unique_ptr<internal::RopeBending> bending;
+  double bending_h = 0.0;
 };
 
 }  // namespace
@@ -141,7 +146,12 @@ struct RopeWorld::Impl {
         n.m_x = toBt(p0);
         n.m_v = toBt((p1 - p0) / sdt);
       }
-      if (r.bending) {
+      if (r.bending_k > 0.0) {
+        if (!r.bending || r.bending_h != h) {
+          r.bending = std::make_unique<internal::RopeBending>(sb.m_nodes.size(), r.first_free, r.last_free,
+                                                              r.mass, r.bending_k, h);
+          r.bending_h = h;
+        }
         const int n = sb.m_nodes.size();
         std::vector<Vec3> x(n), v(n);
         for (int i = 0; i < n; ++i) {
@@ -196,8 +206,10 @@ struct RopeWorld::Impl {
     std::vector<Eigen::Isometry3d> poses;
     for (const ColliderData& c : colliders) poses.push_back(c.pose);
     for (const Pin& pin : r.pins) s.max_end_error_m = std::max(s.max_end_error_m, (x[pin.node] - pinTarget(pin, poses)).norm());
-    // Clearance of the rope surface: GJK signed distance from each node to each convex piece.
-    const double radius = r.params.radius_m;
+    // Clearance of the rope surface: GJK signed distance from each node to each convex piece. The
+    // distance is to the piece grown by its margin; the margin is added back so that the clearance
+    // is to the hull itself.
+    const double radius = r.params.radius_m - params.collider_margin_m;
     for (int c = 0; c < static_cast<int>(colliders.size()); ++c) {
       for (const PieceBody& pb : colliders[c].pieces) {
         btVector3 lo, hi;
@@ -246,22 +258,44 @@ RopeWorld::~RopeWorld() = default;
 RopeWorld::RopeWorld(RopeWorld&&) noexcept = default;
 RopeWorld& RopeWorld::operator=(RopeWorld&&) noexcept = default;
 
-int RopeWorld::addCollider(const Collider& collider) {
-  const int index = static_cast<int>(impl_->colliders.size());
-  const std::string label = collider.name.empty() ? "collider " + std::to_string(index) : "collider '" + collider.name + "'";
-  if (collider.mesh.empty()) throw InputError("", label, "mesh", "a closed triangle mesh", "no triangles");
-  for (std::size_t i = 0; i < collider.mesh.vertices.size(); ++i) {
-    if (!collider.mesh.vertices[i].allFinite()) {
+namespace {
+
+void validateMesh(const Mesh& mesh, const std::string& label) {
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!mesh.vertices[i].allFinite()) {
       throw InputError("", label + ", vertex " + std::to_string(i), "position", "finite coordinates",
-                       internal::pointText(collider.mesh.vertices[i]));
+                       internal::pointText(mesh.vertices[i]));
     }
   }
-  const int nv = static_cast<int>(collider.mesh.vertices.size());
-  for (std::size_t t = 0; t < collider.mesh.triangles.size(); ++t) {
-    const Eigen::Vector3i& tri = collider.mesh.triangles[t];
+  const int nv = static_cast<int>(mesh.vertices.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
     if (tri.minCoeff() < 0 || tri.maxCoeff() >= nv) {
       throw InputError("", label + ", triangle " + std::to_string(t), "vertex indices",
-                       "0.." + std::to_string(nv - 1), std::to_string(tri.minCoeff()) + ".." + std::to_string(tri.maxCoeff()));
+                       "0.." + std::to_string(nv - 1),
+                       std::to_string(tri.minCoeff()) + ".." + std::to_string(tri.maxCoeff()));
+    }
+  }
+}
+
+}  // namespace
+
+int RopeWorld::addCollider(const Collider& collider) { return addCollider(collider, {}); }
+
+int RopeWorld::addCollider(const Collider& collider, const std::vector<Mesh>& convex_pieces) {
+  const int index = static_cast<int>(impl_->colliders.size());
+  const std::string label = collider.name.empty() ? "collider " + std::to_string(index) : "collider '" + collider.name + "'";
+  if (collider.mesh.empty() && convex_pieces.empty()) {
+    throw InputError("", label, "mesh", "a closed triangle mesh", "no triangles");
+  }
+  std::vector<Mesh> pieces = convex_pieces;
+  if (pieces.empty()) {
+    validateMesh(collider.mesh, label);
+    for (ConvexPiece& piece : convexPieces(collider.mesh, impl_->params.pieces).pieces) pieces.push_back(std::move(piece.hull));
+  } else {
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      validateMesh(pieces[i], label + ", convex piece " + std::to_string(i));
+      if (pieces[i].vertices.empty()) throw InputError("", label + ", convex piece " + std::to_string(i), "vertices", "at least one", "none");
     }
   }
   if (!collider.T_world_body.matrix().allFinite()) {
@@ -270,12 +304,11 @@ int RopeWorld::addCollider(const Collider& collider) {
   ColliderData data;
   data.pose = data.target = collider.T_world_body;
   data.kinematic = collider.kinematic;
-  const ConvexPiecesResult pieces = convexPieces(collider.mesh, impl_->params.pieces);
   const btTransform T = toBt(collider.T_world_body);
-  for (const ConvexPiece& piece : pieces.pieces) {
+  for (const Mesh& piece : pieces) {
     PieceBody pb;
     pb.shape = std::make_unique<btConvexHullShape>();
-    for (const Vec3& v : piece.hull.vertices) pb.shape->addPoint(toBt(v), false);
+    for (const Vec3& v : piece.vertices) pb.shape->addPoint(toBt(v), false);
     pb.shape->recalcLocalAabb();
     pb.shape->setMargin(impl_->params.collider_margin_m);
     pb.motion = std::make_unique<btDefaultMotionState>(T);
@@ -361,11 +394,10 @@ int RopeWorld::addRope(const RopeParams& params, const RopeEnd& a, const RopeEnd
       if (s <= params.contact_free_end_m) sb.m_nodes[i].m_battach = 1;
     }
   }
-  if (params.bending_stiffness_Nm2 > 0.0) {
-    const double h = im.params.time_step_s;
-    r.bending = std::make_unique<internal::RopeBending>(n, layout.first_free, layout.last_free, mass,
-                                                        params.bending_stiffness_Nm2 / std::pow(r.rest, 3), h);
-  }
+  r.first_free = layout.first_free;
+  r.last_free = layout.last_free;
+  r.mass = mass;
+  r.bending_k = params.bending_stiffness_Nm2 / std::pow(r.rest, 3);
   im.world->addSoftBody(r.body.get(), kRopeGroup, kColliderGroup);
   im.ropes.push_back(std::move(r));
   return index;
@@ -400,6 +432,10 @@ SettleResult RopeWorld::settle(const SettleParams& params) {
   const auto t0 = std::chrono::steady_clock::now();
   Impl& im = *impl_;
   SettleResult out;
+  if (im.ropes.empty()) {
+    out.converged = true;
+    return out;
+  }
   im.damping_override = params.damping_per_s;
   std::vector<std::vector<Vec3>> before(im.ropes.size());
   for (std::size_t r = 0; r < im.ropes.size(); ++r) before[r] = im.nodes(static_cast<int>(r));
@@ -428,7 +464,7 @@ SettleResult RopeWorld::settle(const SettleParams& params) {
   out.time_s = im.time - start;
   for (int r = 0; r < ropeCount(); ++r) {
     out.ropes.push_back(im.status(r));
-    out.max_stretch = std::max(out.max_stretch, out.ropes.back().stretch);
+    out.max_stretch = std::max(out.max_stretch, std::abs(out.ropes.back().stretch));
     out.min_clearance_m = std::min(out.min_clearance_m, out.ropes.back().min_clearance_m);
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -456,10 +492,10 @@ const RopeWorldParams& RopeWorld::params() const { return impl_->params; }
 
 DrapeResult drapeRope(const RopeParams& rope, const RopeEnd& a, const RopeEnd& b,
                       const std::vector<Collider>& colliders, const RopeWorldParams& world,
-                      const SettleParams& settle) {
+                      const SettleParams& settle, const std::vector<Eigen::Vector3d>& initial_centerline) {
   RopeWorld w(world);
   for (const Collider& c : colliders) w.addCollider(c);
-  w.addRope(rope, a, b);
+  w.addRope(rope, a, b, initial_centerline);
   DrapeResult out;
   out.settle = w.settle(settle);
   out.centerline = w.ropeNodes(0);

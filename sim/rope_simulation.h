@@ -10,8 +10,8 @@
 //  - the simulation of programs moves the links (kinematic colliders) step by step and the ropes,
 //    whose ends are anchored at clamps on the links, follow: setColliderPose() + step().
 //
-// Model. A rope of length L is ceil(L / segment_length_m) links of equal rest length l between
-// nodes, inextensible through Bullet's position solver (many iterations, stretch well under 1 %),
+// Model. A rope of length L is max(8, ceil(L / segment_length_m)) links of equal rest length l
+// between nodes, inextensible through Bullet's position solver (many iterations, stretch well under 1 %),
 // with bending stiffness EI from an implicit discrete-rod force (sim/internal/rope_bending.h).
 // A clamp pins the end node and, with a tangent, the next node at l along the tangent, so the rope
 // leaves the clamp in the clamp's direction. Ends on a collider follow its pose exactly (the pinned
@@ -25,7 +25,9 @@
 // Not modelled: rope-rope and self contact (Bullet needs clusters for them), twist, a free rope end.
 //
 // Deterministic: single-threaded Bullet, fixed internal step, no clocks in the physics; the same
-// calls give identical node positions.
+// calls give identical node positions. A RopeWorld is not thread-safe: one world per thread.
+// The initial centerline (catenary or given) should not pass through colliders: nodes that start
+// inside a convex piece are pushed out to its nearest face, which may be the wrong side.
 #pragma once
 
 #include <Eigen/Core>
@@ -96,7 +98,7 @@ struct RopeStatus {
   double length_m = 0.0;        // of the node polyline
   double stretch = 0.0;         // length / rest length - 1
   double max_link_strain = 0.0;  // largest |link / rest - 1|
-  // Rope surface to the nearest convex piece (pieces include their margin); negative = penetration.
+  // Rope surface to the nearest convex piece (the hull, without its margin); negative = penetration.
   double min_clearance_m = std::numeric_limits<double>::infinity();
   int clearance_node = -1;
   int clearance_collider = -1;
@@ -109,7 +111,7 @@ struct SettleResult {
   double time_s = 0.0;  // simulated
   long steps = 0;
   double max_node_speed_m_per_s = 0.0;  // over the last window
-  double max_stretch = 0.0;             // over the ropes
+  double max_stretch = 0.0;         // largest |stretch| over the ropes
   double min_clearance_m = std::numeric_limits<double>::infinity();
   double seconds = 0.0;  // wall time (diagnostic only)
   std::vector<RopeStatus> ropes;
@@ -124,9 +126,13 @@ class RopeWorld {
   RopeWorld(const RopeWorld&) = delete;
   RopeWorld& operator=(const RopeWorld&) = delete;
 
-  // Decomposes the mesh into convex pieces; returns the collider index. Throws InputError for an
-  // empty mesh or non-finite vertices or pose.
+  // Decomposes the mesh into convex pieces (unless they are given); returns the collider index.
+  // Throws InputError for an empty mesh (and no pieces), non-finite vertices, bad triangle indices
+  // or a non-finite pose.
   int addCollider(const Collider& collider);
+  // The same with the convex pieces given (body frame, e.g. the hulls of convexPieces(mesh)
+  // computed once per robot link and reused for every rope); collider.mesh is not used then.
+  int addCollider(const Collider& collider, const std::vector<Mesh>& convex_pieces);
 
   // Adds a rope between two clamps; returns its index. The nodes start on `initial_centerline`
   // (resampled by arc length; it should have about the rope's length and run from a to b), or, if
@@ -168,9 +174,11 @@ struct DrapeResult {
   SettleResult settle;
 };
 
-// The equilibrium shape of one rope among static colliders (the cell generator's question).
+// The equilibrium shape of one rope among static colliders (the cell generator's question). The
+// rope starts on `initial_centerline` (or the catenary), which must not pass through a collider.
 DrapeResult drapeRope(const RopeParams& rope, const RopeEnd& a, const RopeEnd& b,
                       const std::vector<Collider>& colliders, const RopeWorldParams& world = {},
-                      const SettleParams& settle = {});
+                      const SettleParams& settle = {},
+                      const std::vector<Eigen::Vector3d>& initial_centerline = {});
 
 }  // namespace twin::sim

@@ -67,8 +67,8 @@ void validateRope(const RopeParams& p, const RopeEnd& a, const RopeEnd& b, int c
   }
   // With tangents, the first and last links are fixed along them: the rest must span the gap.
   const double l = p.length_m / linkCount(p);
-  const Eigen::Vector3d qa = a.point + (hasTangent(a) ? l * a.tangent.normalized() : Eigen::Vector3d::Zero());
-  const Eigen::Vector3d qb = b.point + (hasTangent(b) ? l * b.tangent.normalized() : Eigen::Vector3d::Zero());
+  const Eigen::Vector3d qa = hasTangent(a) ? Eigen::Vector3d(a.point + l * a.tangent.normalized()) : a.point;
+  const Eigen::Vector3d qb = hasTangent(b) ? Eigen::Vector3d(b.point + l * b.tangent.normalized()) : b.point;
   const double inner = p.length_m - l * ((hasTangent(a) ? 1 : 0) + (hasTangent(b) ? 1 : 0));
   if (!(inner > (qb - qa).norm())) {
     throw InputError(p.source, label, "length_m",
