@@ -1,3 +1,2 @@
-twin_module(twin_collision)
-target_link_libraries(twin_collision INTERFACE twin_core)
+twin_module(twin_collision DEPS twin_core)
 add_library(twin::collision ALIAS twin_collision)

@@ -1,3 +1,2 @@
-twin_module(twin_reconstruction)
-target_link_libraries(twin_reconstruction INTERFACE twin_core)
+twin_module(twin_reconstruction DEPS twin_core)
 add_library(twin::reconstruction ALIAS twin_reconstruction)

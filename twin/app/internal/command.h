@@ -28,5 +28,6 @@ struct CommandSpec {
 CommandSpec infoCommand();
 CommandSpec convertCommand();
 CommandSpec synthCommand();
+CommandSpec evalCommand();
 
 }  // namespace twin::app
