@@ -1,1 +1,28 @@
 # Benchmarks compare each hot stage with a peer side by side in one run; they are not tests.
+# Only benchmarks link PCL. Debian's VTK config (pulled in by PCL) needs MPI::MPI_C, so MPI's C
+# component is looked up first (LIBRARY_NOTES, "Packages and CMake").
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+
+# twin_add_bench(<name> <source>... [LIBS <targets>...]): one executable per benchmark, in bin/,
+# including from the repository root ("bench/...", "twin/core/...") and knowing TWIN_SOURCE_DIR
+# (for scenarios and assets).
+function(twin_add_bench name)
+  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${B_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${B_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
+# Our streaming PLY reader against pcl::io::loadPLYFile on a 10M-point binary PLY.
+twin_add_bench(ply_read_bench ply_read_bench.cpp LIBS twin_core ${PCL_LIBRARIES})
+target_include_directories(ply_read_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(ply_read_bench PRIVATE ${PCL_DEFINITIONS})
+
+# The virtual scanner's Embree ray caster against a CGAL AABB-tree ray caster on the demo cell.
+find_package(CGAL REQUIRED)
+twin_add_bench(ray_cast_bench ray_cast_bench.cpp LIBS twin_sim twin_core CGAL::CGAL TBB::tbb)
+target_include_directories(ray_cast_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(ray_cast_bench PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   twin::sim::VirtualScanner scanner(surfaces);
   const double embree_build = seconds(t0);
   twin::sim::VirtualScanParams params;
-  params.noise_free = true;
+  params.noise_free = true;  // the peer casts exact rays; noise is measured on its own below
   t0 = std::chrono::steady_clock::now();
   const twin::sim::VirtualScanResult ours = scanner.scan(station, params);
   const double embree_scan = seconds(t0);
@@ -95,6 +95,10 @@ int main(int argc, char** argv) {
       std::plus<>());
   const double cgal_scan = seconds(t0);
 
+  params.noise_free = false;
+  const twin::sim::VirtualScanResult noisy = scanner.scan(station, params);
+  std::printf("ours: casting %.3f s of the %.3f s scan; with range noise and mixed pixels the scan takes %.3f s\n",
+              ours.cast_seconds, ours.seconds, noisy.seconds);
   const double ours_rate = double(rays) / embree_scan;
   const double cgal_rate = double(rays) / cgal_scan;
   std::printf("%-22s %10s %12s %14s %10s\n", "caster", "build s", "cast s", "rays/s", "hits");

@@ -7,6 +7,7 @@
 #include "sim/catenary.h"
 #include "sim/harness_geometry.h"
 #include "sim/rope_simulation.h"
+#include "twin/core/closest_point.h"
 #include "twin/core/counter_rng.h"
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
@@ -15,6 +16,23 @@ namespace twin::sim {
 namespace {
 
 constexpr double kSampleSpacing = 0.01;  // m between centerline samples of the truth
+// A settled rope longer than its rest length by more than this is pulled taut around the links:
+// the harness is too short for its routing.
+constexpr double kMaxStretch = 0.02;
+
+SettleParams synthSettle() {
+  SettleParams p;
+  p.max_time_s = 40.0;  // simulated; slack branches sliding along a link take a while
+  return p;
+}
+
+void checkStretch(const DrapeResult& d, const std::string& cell_file, long line, const std::string& field) {
+  if (d.settle.max_stretch > kMaxStretch) {
+    throw InputError(cell_file, lineRef(line), field,
+                     "a length that reaches around the links between its clamps without pulling taut",
+                     "the rope stretched by " + std::to_string(100 * d.settle.max_stretch) + " %");
+  }
+}
 
 const ClampTruth* findClamp(const std::vector<ClampTruth>& clamps, const std::string& name) {
   for (const auto& c : clamps) {
@@ -33,6 +51,54 @@ double floorHeight(const std::vector<ScanSurface>& surfaces) {
     z = std::min(z, s.mesh.bounds().max().z());
   }
   return z;
+}
+
+// How deep the rope's nodes (with its radius) reach into the colliders: the closest point's face
+// normal tells inside from outside on closed meshes.
+double penetration(const std::vector<Eigen::Vector3d>& nodes, double radius, const std::vector<Collider>& colliders) {
+  double total = 0;
+  for (const Collider& c : colliders) {
+    const Eigen::AlignedBox3d box = c.mesh.bounds();
+    const Eigen::Isometry3d T_body_world = c.T_world_body.inverse();
+    for (std::size_t i = 1; i + 1 < nodes.size(); ++i) {
+      const Eigen::Vector3d p = T_body_world * nodes[i];
+      if (box.exteriorDistance(p) > radius) continue;
+      const MeshClosestPoint q = closestPointOnMesh(p, c.mesh);
+      const double signed_distance = (p - q.point).dot(q.normal) >= 0 ? q.distance : -q.distance;
+      if (signed_distance < radius) total += radius - signed_distance;
+    }
+  }
+  return total;
+}
+
+// Bullet's rope must start outside the colliders (a node inside a link is pushed out to either
+// side and the rope wraps around it). The catenary hangs down through the arm it should drape
+// over, so the rope starts as a catenary of its length bulging up, sideways or down - whichever
+// reaches least into the colliders, up first - and then falls into place.
+std::vector<Eigen::Vector3d> collisionFreeStart(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double length,
+                                                double radius, const std::vector<Collider>& colliders,
+                                                const std::string& source) {
+  const Eigen::Vector3d chord = b - a;
+  Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(chord);
+  if (side.norm() < 1e-9) side = Eigen::Vector3d::UnitX();
+  side.normalize();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const std::vector<Eigen::Vector3d> bulges = {up, (up + side).normalized(), (up - side).normalized(), side, -side,
+                                               (-up + side).normalized(), (-up - side).normalized(), -up};
+  const int segments = std::max(16, int(std::ceil(length / 0.02)));
+  std::vector<Eigen::Vector3d> best;
+  double best_depth = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& bulge : bulges) {
+    // A catenary under "gravity" -bulge sags towards +bulge.
+    std::vector<Eigen::Vector3d> nodes = Catenary::between(a, b, length, -bulge, source).sample(segments);
+    const double depth = penetration(nodes, radius, colliders);
+    if (depth < best_depth - 1e-9) {
+      best_depth = depth;
+      best = std::move(nodes);
+    }
+    if (best_depth == 0) break;
+  }
+  return best;
 }
 
 // A static harness: trunk and branches laid on its link, in the link frame, then posed.
@@ -148,7 +214,9 @@ HarnessTruth buildDynamic(const HarnessSpec& spec, int id, const std::vector<Cla
   rope.source = cell_file;
   rope.contact_free_end_m = 0.06;  // the clamp holds the rope close to its link
   const RopeEnd ea{pa, tangent(*a, pb), -1}, eb{pb, tangent(*b, pa), -1};
-  const DrapeResult drape = drapeRope(rope, ea, eb, colliders);
+  const DrapeResult drape = drapeRope(rope, ea, eb, colliders, {}, synthSettle(),
+                                      collisionFreeStart(pa, pb, spec.length_m, spec.radius_m, colliders, cell_file));
+  checkStretch(drape, cell_file, spec.line, field);
   const std::vector<Eigen::Vector3d> trunk = resampleByLength(drape.centerline, kSampleSpacing);
 
   HarnessTruth h;
@@ -190,7 +258,9 @@ HarnessTruth buildDynamic(const HarnessSpec& spec, int id, const std::vector<Cla
     bp.radius_m = br.radius_m;
     bp.name = spec.name + "/branch " + std::to_string(k);
     bp.contact_free_end_m = 0.06;
-    const DrapeResult bd = drapeRope(bp, RopeEnd{pj, Eigen::Vector3d::Zero(), -1}, RopeEnd{pc, tangent(*c, pj), -1}, colliders);
+    const DrapeResult bd = drapeRope(bp, RopeEnd{pj, Eigen::Vector3d::Zero(), -1}, RopeEnd{pc, tangent(*c, pj), -1},
+                                     colliders, {}, synthSettle(), collisionFreeStart(pj, pc, br.length_m, br.radius_m, colliders, cell_file));
+    checkStretch(bd, cell_file, br.line, "harnesses." + spec.name + ".branches.length_m");
     HarnessBranchTruth branch;
     branch.centerline = resampleByLength(bd.centerline, kSampleSpacing);
     branch.centerline.front() = pj;

@@ -120,4 +120,48 @@ RayHit RayScene::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
   return out;
 }
 
+void RayScene::castBatch(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, std::size_t count,
+                         double min_distance, double max_distance, RayHit* hits) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (std::size_t base = 0; base < count; base += 16) {
+    const std::size_t n = std::min<std::size_t>(16, count - base);
+    alignas(64) int valid[16];
+    alignas(64) RTCRayHit16 rh;
+    for (std::size_t k = 0; k < 16; ++k) {
+      const bool on = k < n;
+      valid[k] = on ? -1 : 0;
+      const Eigen::Vector3d& d = directions[base + (on ? k : 0)];
+      rh.ray.org_x[k] = float(origin.x());
+      rh.ray.org_y[k] = float(origin.y());
+      rh.ray.org_z[k] = float(origin.z());
+      rh.ray.dir_x[k] = float(d.x());
+      rh.ray.dir_y[k] = float(d.y());
+      rh.ray.dir_z[k] = float(d.z());
+      rh.ray.tnear[k] = float(min_distance);
+      rh.ray.tfar[k] = float(max_distance);
+      rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = 0xFFFFFFFFu;
+      rh.ray.id[k] = unsigned(k);
+      rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &context, &rh);
+    for (std::size_t k = 0; k < n; ++k) {
+      RayHit& out = hits[base + k];
+      out = RayHit{};
+      if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+      out.hit = true;
+      out.distance = rh.ray.tfar[k];
+      out.object = impl_->geometry_to_object[rh.hit.geomID[k]];
+      out.triangle = int(rh.hit.primID[k]);
+      Eigen::Vector3d nrm = impl_->normals[rh.hit.geomID[k]][rh.hit.primID[k]].cast<double>();
+      out.back_face = nrm.dot(directions[base + k]) > 0;
+      out.normal = out.back_face ? Eigen::Vector3d(-nrm) : nrm;
+    }
+  }
+}
+
 }  // namespace twin::sim

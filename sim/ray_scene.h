@@ -34,6 +34,11 @@ class RayScene {
   RayHit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double min_distance,
               double max_distance) const;
 
+  // Casts `count` rays from one origin (a scanner column): Embree packets of 16 with the coherent
+  // flag, several times faster than single rays for the neighbouring beams of a scan.
+  void castBatch(const Eigen::Vector3d& origin, const Eigen::Vector3d* directions, std::size_t count,
+                 double min_distance, double max_distance, RayHit* hits) const;
+
   int objectCount() const;
   std::size_t triangleCount() const;
 

@@ -91,6 +91,8 @@ VirtualScanResult VirtualScanner::scan(const ScannerStation& station,
   // Pass 1: cast one ray per cell. Cells are stored column-major (col * rows + row), the PTX order.
   std::vector<CellHit> cells(std::size_t(rows) * std::size_t(cols));
   tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, cols, 4), [&](const auto& range) {
+    std::vector<Eigen::Vector3d> dirs(static_cast<std::size_t>(rows));
+    std::vector<RayHit> hits(static_cast<std::size_t>(rows));
     for (std::int32_t c = range.begin(); c != range.end(); ++c) {
       const double az = (station.azimuth_min_deg + c * station.step_deg) * kDegToRad;
       for (std::int32_t r = 0; r < rows; ++r) {
@@ -102,18 +104,23 @@ VirtualScanResult VirtualScanner::scan(const ScannerStation& station,
           a += rng.normal() * noise.angular_jitter_deg * kDegToRad;
           el += rng.normal() * noise.angular_jitter_deg * kDegToRad;
         }
-        const Eigen::Vector3d dir = R * beamDirection(a, el);
-        const RayHit hit = impl_->scene.cast(origin, dir, station.min_range_m, station.max_range_m);
+        dirs[std::size_t(r)] = R * beamDirection(a, el);
+      }
+      // One column is a fan of neighbouring beams from one point: cast it as coherent packets.
+      impl_->scene.castBatch(origin, dirs.data(), dirs.size(), station.min_range_m, station.max_range_m, hits.data());
+      for (std::int32_t r = 0; r < rows; ++r) {
+        const RayHit& hit = hits[std::size_t(r)];
         if (!hit.hit) continue;
-        CellHit& out = cells[cell];
+        CellHit& out = cells[std::size_t(c) * rows + r];
         out.range = float(hit.distance);
         out.surface = hit.object;
-        out.cos_incidence = float(std::abs(hit.normal.dot(dir)));
+        out.cos_incidence = float(std::abs(hit.normal.dot(dirs[std::size_t(r)])));
         out.back_face = hit.back_face;
       }
     }
   });
 
+  const double cast_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Pass 2: noise, mixed pixels, attributes. Each cell reads only pass-1 data, so the result does
   // not depend on scheduling.
   struct CellPoint {
@@ -229,6 +236,7 @@ VirtualScanResult VirtualScanner::scan(const ScannerStation& station,
   result.rays = std::int64_t(rows) * cols;
   result.hits = hits;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.cast_seconds = cast_seconds;
   return result;
 }
 

@@ -74,7 +74,8 @@ struct VirtualScanResult {
   std::int64_t hits = 0;
   std::int64_t mixed_pixels = 0;
   std::int64_t back_face_hits = 0;  // rays that struck the inside of a mesh
-  double seconds = 0.0;
+  double seconds = 0.0;       // the whole scan
+  double cast_seconds = 0.0;  // of which ray casting
 };
 
 class VirtualScanner {
