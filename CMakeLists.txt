@@ -14,7 +14,7 @@ endif()
 option(TWIN_BUILD_TESTS "Build the GTest suite" ON)
 option(TWIN_BUILD_BENCHMARKS "Build the benchmarks (need PCL)" ON)
 
-# Never -march=native: Debian's PCL is built for baseline x86-64 and mixed SIMD flags crash it.
+# Never tune for the build CPU (no native -march): Debian's PCL is built for baseline x86-64 and mixed SIMD flags crash it.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

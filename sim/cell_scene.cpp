@@ -307,10 +307,11 @@ CellScene buildCellScene(const CellConfig& cell, const SynthConfig& synth, const
     rt.T_world_links = forwardKinematics(model, rt.T_world_base, rt.q);
     for (std::size_t l = 0; l < model.links.size(); ++l) {
       const Link& link = model.links[l];
-      const Mesh& m = link.visual.mesh.empty() ? link.collision.mesh : link.visual.mesh;
-      if (m.empty()) continue;
+      // Only what a link looks like is scanned: collision-only links (the Panda's *_sc capsules)
+      // are not there to be seen.
+      if (link.visual.mesh.empty()) continue;
       ScanSurface s;
-      s.mesh = m.transformed(rt.T_world_links[l]);
+      s.mesh = link.visual.mesh.transformed(rt.T_world_links[l]);
       s.label = PointLabel::kLink;
       s.instance = std::int32_t(r) * kLinkInstanceStride + std::int32_t(l);
       s.material = {{235, 120, 20}, 0.55};  // robot orange
