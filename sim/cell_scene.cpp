@@ -230,6 +230,7 @@ HarnessTruth buildDynamic(const HarnessSpec& spec, int id, const std::vector<Cla
   h.settled = drape.settle.converged;
   h.settle_time_s = drape.settle.time_s;
   h.stretch = drape.settle.max_stretch;
+  h.max_node_speed_m_per_s = drape.settle.max_node_speed_m_per_s;
   h.ends = {trunk.front(), trunk.back()};
   Mesh mesh = irregularTube(trunk, std::vector<double>(trunk.size(), spec.radius_m), irregularity, harnessSeed(seed, id));
 
@@ -273,6 +274,7 @@ HarnessTruth buildDynamic(const HarnessSpec& spec, int id, const std::vector<Cla
     h.parent_links.push_back(c->link);
     h.settled = h.settled && bd.settle.converged;
     h.stretch = std::max(h.stretch, bd.settle.max_stretch);
+    h.max_node_speed_m_per_s = std::max(h.max_node_speed_m_per_s, bd.settle.max_node_speed_m_per_s);
     h.branches.push_back(std::move(branch));
     cuts.push_back(at);
   }

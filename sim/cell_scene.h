@@ -40,6 +40,7 @@ struct HarnessTruth {
   bool settled = true;
   double settle_time_s = 0.0;
   double stretch = 0.0;
+  double max_node_speed_m_per_s = 0.0;  // over the last settle window
 };
 
 struct ClampTruth {

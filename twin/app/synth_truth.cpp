@@ -90,7 +90,8 @@ std::string truthHarnessJson(const sim::CellScene& scene, const std::filesystem:
               {"junctions", junctions},
               {"mesh", mesh}};
     if (h.kind == sim::HarnessSpec::Kind::kDynamic) {
-      d["rope"] = {{"settled", h.settled}, {"settle_time_s", h.settle_time_s}, {"stretch", h.stretch}};
+      d["rope"] = {{"settled", h.settled}, {"settle_time_s", h.settle_time_s}, {"stretch", h.stretch},
+                   {"max_node_speed_m_per_s", h.max_node_speed_m_per_s}};
     }
     hs.push_back(d);
   }
