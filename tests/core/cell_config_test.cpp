@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -318,6 +320,30 @@ TEST(CellConfig, LoadResolvesPathsAgainstTheFilesFolder) {
   const InputError bad = inputErrorOf([&] { loadCellConfig(dir / "bad.yaml"); });
   EXPECT_EQ(bad.file(), (dir / "bad.yaml").string());
   EXPECT_EQ(bad.where(), "line 3");
+}
+
+}  // namespace
+}  // namespace twin
+
+namespace twin {
+namespace {
+
+// rpyFromRotation inverts poseFromXyzRpy everywhere, the gimbal-lock poses included (where only
+// the rotation, not the angles, can be compared).
+TEST(RpyFromRotation, InvertsPoseFromXyzRpy) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), half(-M_PI / 2, M_PI / 2);
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d rpy(angle(rng), half(rng), angle(rng));
+    const Eigen::Matrix3d R = poseFromXyzRpy(Eigen::Vector3d::Zero(), rpy).linear();
+    const Eigen::Vector3d back = rpyFromRotation(R);
+    EXPECT_LT((back - rpy).norm(), 1e-9) << rpy.transpose();
+  }
+  for (double pitch : {M_PI / 2, -M_PI / 2}) {
+    const Eigen::Matrix3d R = poseFromXyzRpy(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, pitch, -0.7)).linear();
+    const Eigen::Matrix3d again = poseFromXyzRpy(Eigen::Vector3d::Zero(), rpyFromRotation(R)).linear();
+    EXPECT_LT((again - R).norm(), 1e-9);
+  }
 }
 
 }  // namespace

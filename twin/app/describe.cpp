@@ -4,6 +4,7 @@
 #include "twin/app/internal/describe.h"
 #include "twin/app/progress.h"
 #include "twin/core/cell_config.h"
+#include "twin/core/config_node.h"
 #include "twin/core/error.h"
 #include "twin/core/joint_values.h"
 #include "twin/core/kinematics.h"
@@ -32,7 +33,7 @@ json bounds(const Eigen::AlignedBox3d& b) {
   return {{"min", vec(b.min())}, {"max", vec(b.max())}, {"size", vec(b.sizes())}};
 }
 json pose(const Eigen::Isometry3d& T) {
-  const Eigen::Vector3d rpy = T.linear().eulerAngles(2, 1, 0).reverse() * 180.0 / M_PI;
+  const Eigen::Vector3d rpy = rpyFromRotation(T.linear()) * 180.0 / M_PI;
   return {{"xyz", vec(T.translation())}, {"rpy_deg", vec(rpy)}};
 }
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twin/app/internal/yaml_emit.h"
+#include "twin/core/config_node.h"
 #include "twin/core/mesh_io.h"
 
 namespace twin::app {
@@ -19,8 +20,8 @@ json matrix(const Eigen::Isometry3d& T) {
 }
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 json readablePose(const Eigen::Isometry3d& T) {
-  const Eigen::Vector3d ypr = T.linear().eulerAngles(2, 1, 0) * 180.0 / M_PI;
-  return {{"xyz", vec(T.translation())}, {"rpy_deg", json::array({ypr[2], ypr[1], ypr[0]})}};
+  const Eigen::Vector3d rpy = rpyFromRotation(T.linear()) * 180.0 / M_PI;
+  return {{"xyz", vec(T.translation())}, {"rpy_deg", vec(rpy)}};
 }
 std::string relativeTo(const std::filesystem::path& p, const std::filesystem::path& folder) {
   return std::filesystem::absolute(p).lexically_normal().lexically_relative(folder).generic_string();

@@ -27,11 +27,10 @@ std::string yamlScalar(const std::string& text) {
 }
 
 std::string yamlPose(const Eigen::Isometry3d& T) {
-  // R = Rz(yaw) Ry(pitch) Rx(roll): eulerAngles(2, 1, 0) returns (yaw, pitch, roll).
-  const Eigen::Vector3d ypr = T.linear().eulerAngles(2, 1, 0) * 180.0 / M_PI;
+  const Eigen::Vector3d rpy = rpyFromRotation(T.linear()) * 180.0 / M_PI;
   const Eigen::Vector3d t = T.translation();
   return "{xyz: [" + yamlNumber(t.x()) + ", " + yamlNumber(t.y()) + ", " + yamlNumber(t.z()) + "], rpy_deg: [" +
-         yamlNumber(ypr[2]) + ", " + yamlNumber(ypr[1]) + ", " + yamlNumber(ypr[0]) + "]}";
+         yamlNumber(rpy[0]) + ", " + yamlNumber(rpy[1]) + ", " + yamlNumber(rpy[2]) + "]}";
 }
 
 std::string yamlNode(const ConfigNode& node, int indent) {

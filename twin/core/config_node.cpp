@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "twin/core/config_node.h"
 
 #include <cmath>
@@ -159,6 +160,18 @@ bool ConfigNode::getBool(std::string_view key, bool fallback) const {
 std::string ConfigNode::getString(std::string_view key, const std::string& fallback) const {
   const ConfigNode* n = find(key);
   return (n && !n->isNull()) ? n->asString() : fallback;
+}
+
+Eigen::Vector3d rpyFromRotation(const Eigen::Matrix3d& R) {
+  // R = Rz(y) Ry(p) Rx(r). Yaw and pitch come from the first column (cos p cos y, cos p sin y,
+  // -sin p); roll is then read from what is left, Rx = (Rz Ry)^T R, which stays exact near the
+  // gimbal lock (pitch +-90 deg), where yaw is arbitrary and roll takes up the rest.
+  const double c = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), c);
+  const double yaw = c > 1e-12 ? std::atan2(R(1, 0), R(0, 0)) : 0.0;
+  const Eigen::Matrix3d Rx = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY())).toRotationMatrix().transpose() * R;
+  return {std::atan2(Rx(2, 1), Rx(1, 1)), pitch, yaw};
 }
 
 Eigen::Isometry3d poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy_rad) {

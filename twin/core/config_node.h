@@ -79,6 +79,9 @@ class ConfigNode {
 // by default; no other keys). rpy is URDF's fixed-axis convention: R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Isometry3d readPose(const ConfigNode& node);
 Eigen::Isometry3d poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy_rad);
+// The inverse: (roll, pitch, yaw) in radians with pitch in [-pi/2, pi/2], so that
+// poseFromXyzRpy(t, rpyFromRotation(R)) gives R back (at pitch +-90 deg roll absorbs yaw's part).
+Eigen::Vector3d rpyFromRotation(const Eigen::Matrix3d& R);
 
 // Parses YAML text into a ConfigNode tree. Throws InputError with the line on syntax errors,
 // duplicate keys, non-scalar keys, several documents, and tags other than the plain ones.
