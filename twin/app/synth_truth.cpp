@@ -23,8 +23,16 @@ json readablePose(const Eigen::Isometry3d& T) {
   const Eigen::Vector3d rpy = rpyFromRotation(T.linear()) * 180.0 / M_PI;
   return {{"xyz", vec(T.translation())}, {"rpy_deg", vec(rpy)}};
 }
+// Relative to the output folder when they share more than the root (the cell and its scans move
+// together with the project); absolute otherwise.
 std::string relativeTo(const std::filesystem::path& p, const std::filesystem::path& folder) {
-  return std::filesystem::absolute(p).lexically_normal().lexically_relative(folder).generic_string();
+  const std::filesystem::path abs = std::filesystem::absolute(p).lexically_normal();
+  auto a = abs.begin();
+  auto f = folder.begin();
+  int shared = 0;
+  for (; a != abs.end() && f != folder.end() && *a == *f; ++a, ++f) ++shared;
+  if (shared <= 1) return abs.generic_string();
+  return abs.lexically_relative(folder).generic_string();
 }
 
 }  // namespace

@@ -7,8 +7,12 @@
 namespace twin::app {
 
 std::string yamlNumber(double v) {
-  if (std::abs(v) < 1e-12) v = 0.0;
-  return internal::formatDouble(v);
+  if (std::abs(v) < 1e-12) return "0";
+  // 12 significant digits: far below any physical precision here, and a pose read as 90 deg and
+  // written back stays 90 instead of 89.99999999999999.
+  const double scale = std::pow(10.0, 11 - int(std::floor(std::log10(std::abs(v)))));
+  const double rounded = std::round(v * scale) / scale;
+  return internal::formatDouble(std::isfinite(rounded) ? rounded : v);
 }
 
 std::string yamlScalar(const std::string& text) {
