@@ -18,9 +18,7 @@ function(twin_add_tests folder lib)
     get_filename_component(_name ${_t} NAME_WE)
     add_executable(${_name} ${_t})
     target_link_libraries(${_name} PRIVATE ${lib} twin_test_support)
-    if("${folder}" STREQUAL "app")
-      add_dependencies(${_name} twin)  # end-to-end tests run the binary
-    endif()
+    add_dependencies(${_name} twin)  # end-to-end tests (and those that synthesize cells) run it
     gtest_discover_tests(${_name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
       PROPERTIES LABELS ${folder})
   endforeach()
