@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "sim/ray_scene.h"
 #include "twin/core/counter_rng.h"
@@ -121,20 +122,37 @@ VirtualScanResult VirtualScanner::scan(const ScannerStation& station,
   });
 
   const double cast_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // Pass 2: noise, mixed pixels, attributes. Each cell reads only pass-1 data, so the result does
-  // not depend on scheduling.
-  struct CellPoint {
-    Eigen::Vector3f position;
-    float intensity;
-    Rgb8 color;
-    std::int32_t label;
-    std::int32_t instance;
-    bool mixed;
-  };
-  std::vector<CellPoint> points(cells.size());
+  // Every returned cell becomes one point, in PTX order (column by column): a prefix sum over the
+  // columns tells each column where its points go, so pass 2 fills the cloud in parallel and the
+  // result does not depend on scheduling.
+  std::vector<std::int64_t> first_point(std::size_t(cols) + 1, 0);
+  for (std::int32_t c = 0; c < cols; ++c) {
+    std::int64_t n = 0;
+    for (std::int32_t r = 0; r < rows; ++r) n += cells[std::size_t(c) * rows + r].range > 0.0f;
+    first_point[std::size_t(c) + 1] = first_point[std::size_t(c)] + n;
+  }
+  const std::int64_t hits = first_point.back();
+  if (hits > std::int64_t(std::numeric_limits<std::int32_t>::max())) {
+    throw InputError("station " + station.name, "", "grid", "fewer than 2^31 returns", std::to_string(hits));
+  }
+
+  VirtualScanResult result;
+  PointCloud& cloud = result.cloud;
+  PointAttributes attributes;
+  attributes.colors = attributes.intensity = attributes.grid_index = attributes.labels = attributes.instances = true;
+  cloud.resize(std::size_t(hits), attributes);
+  ScanGrid grid;
+  grid.rows = rows;
+  grid.cols = cols;
+  grid.T_world_scanner = station.T_world_scanner;
+  grid.cell_to_point.assign(std::size_t(rows) * std::size_t(cols), ScanGrid::kEmpty);
+  std::vector<std::int64_t> mixed_per_col(std::size_t(cols), 0), back_per_col(std::size_t(cols), 0);
+
+  // Pass 2: noise, mixed pixels, attributes. Each cell reads only pass-1 data.
   tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, cols, 4), [&](const auto& range) {
     for (std::int32_t c = range.begin(); c != range.end(); ++c) {
       const double az = (station.azimuth_min_deg + c * station.step_deg) * kDegToRad;
+      std::int64_t k = first_point[std::size_t(c)];
       for (std::int32_t r = 0; r < rows; ++r) {
         const std::size_t cell = std::size_t(c) * rows + r;
         const CellHit& h = cells[cell];
@@ -150,14 +168,14 @@ VirtualScanResult VirtualScanner::scan(const ScannerStation& station,
             const std::int32_t nr[4] = {r - 1, r + 1, r, r};
             const std::int32_t nc[4] = {c, c, c - 1, c + 1};
             double other = range;
-            for (int k = 0; k < 4; ++k) {
-              if (nr[k] < 0 || nr[k] >= rows || nc[k] < 0 || nc[k] >= cols) continue;
-              const CellHit& n = cells[std::size_t(nc[k]) * rows + nr[k]];
-              if (n.range <= 0.0f) continue;
-              const double d = std::abs(double(n.range) - range);
+            for (int n = 0; n < 4; ++n) {
+              if (nr[n] < 0 || nr[n] >= rows || nc[n] < 0 || nc[n] >= cols) continue;
+              const CellHit& nb = cells[std::size_t(nc[n]) * rows + nr[n]];
+              if (nb.range <= 0.0f) continue;
+              const double d = std::abs(double(nb.range) - range);
               if (d > jump) {
                 jump = d;
-                other = n.range;
+                other = nb.range;
               }
             }
             if (jump > noise.mixed_pixel_min_jump_m && rng.uniform() < noise.mixed_pixel_probability) {
@@ -177,60 +195,33 @@ VirtualScanResult VirtualScanner::scan(const ScannerStation& station,
           el += jitter.normal() * noise.angular_jitter_deg * kDegToRad;
         }
         const Eigen::Vector3d dir = R * beamDirection(a, el);
-        CellPoint& p = points[cell];
-        p.position = (origin + range * dir).cast<float>();
+        const std::size_t i = std::size_t(k++);
+        cloud.positions[i] = (origin + range * dir).cast<float>();
         // Lambertian return with a mild range falloff; TLS intensity is normalised to 0..1.
         const double cosi = h.cos_incidence;
         double intensity = surface.material.reflectance * (0.25 + 0.75 * cosi) /
                            (1.0 + (range / 80.0) * (range / 80.0));
         if (!params.noise_free) intensity += rng.normal() * noise.intensity_sigma;
-        p.intensity = float(std::clamp(intensity, 0.0, 1.0));
+        cloud.intensity[i] = float(std::clamp(intensity, 0.0, 1.0));
         const double shade = 0.55 + 0.45 * cosi;
-        for (int k = 0; k < 3; ++k) {
-          p.color[k] = std::uint8_t(std::clamp(std::lround(surface.material.color[k] * shade), 0L, 255L));
+        for (int ch = 0; ch < 3; ++ch) {
+          cloud.colors[i][std::size_t(ch)] =
+              std::uint8_t(std::clamp(std::lround(surface.material.color[std::size_t(ch)] * shade), 0L, 255L));
         }
-        p.mixed = mixed;
-        p.label = mixed ? std::int32_t(PointLabel::kNoise) : std::int32_t(surface.label);
-        p.instance = mixed ? -1 : surface.instance;
+        cloud.scan_index[i] = 0;
+        cloud.row[i] = r;
+        cloud.col[i] = c;
+        cloud.label[i] = mixed ? std::int32_t(PointLabel::kNoise) : std::int32_t(surface.label);
+        cloud.instance[i] = mixed ? -1 : surface.instance;
+        grid.cell_to_point[std::size_t(r) * cols + c] = std::int32_t(i);
+        mixed_per_col[std::size_t(c)] += mixed;
+        back_per_col[std::size_t(c)] += h.back_face;
       }
     }
   });
-
-  VirtualScanResult result;
-  PointCloud& cloud = result.cloud;
-  std::int64_t hits = 0;
-  for (const CellHit& h : cells) hits += h.range > 0.0f;
-  cloud.reserve(std::size_t(hits));
-  cloud.colors.reserve(std::size_t(hits));
-  cloud.intensity.reserve(std::size_t(hits));
-  cloud.scan_index.reserve(std::size_t(hits));
-  cloud.row.reserve(std::size_t(hits));
-  cloud.col.reserve(std::size_t(hits));
-  cloud.label.reserve(std::size_t(hits));
-  cloud.instance.reserve(std::size_t(hits));
-  ScanGrid grid;
-  grid.rows = rows;
-  grid.cols = cols;
-  grid.T_world_scanner = station.T_world_scanner;
-  grid.cell_to_point.assign(std::size_t(rows) * std::size_t(cols), ScanGrid::kEmpty);
   for (std::int32_t c = 0; c < cols; ++c) {
-    for (std::int32_t r = 0; r < rows; ++r) {
-      const std::size_t cell = std::size_t(c) * rows + r;
-      const CellHit& h = cells[cell];
-      if (h.range <= 0.0f) continue;
-      const CellPoint& p = points[cell];
-      grid.cell_to_point[std::size_t(r) * cols + c] = std::int32_t(cloud.positions.size());
-      cloud.positions.push_back(p.position);
-      cloud.colors.push_back(p.color);
-      cloud.intensity.push_back(p.intensity);
-      cloud.scan_index.push_back(0);
-      cloud.row.push_back(r);
-      cloud.col.push_back(c);
-      cloud.label.push_back(p.label);
-      cloud.instance.push_back(p.instance);
-      result.mixed_pixels += p.mixed;
-      result.back_face_hits += h.back_face;
-    }
+    result.mixed_pixels += mixed_per_col[std::size_t(c)];
+    result.back_face_hits += back_per_col[std::size_t(c)];
   }
   cloud.scans.push_back(std::move(grid));
   result.rays = std::int64_t(rows) * cols;
