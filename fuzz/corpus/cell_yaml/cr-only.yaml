@@ -1,0 +1,1 @@
+cell: crobots:  - name: r    urdf: r.urdf

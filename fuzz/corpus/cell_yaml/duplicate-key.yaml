@@ -1,0 +1,4 @@
+cell: c
+cell: d
+robots:
+  - {name: r, urdf: r.urdf}

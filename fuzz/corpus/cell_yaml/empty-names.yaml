@@ -1,0 +1,3 @@
+cell: ''
+robots:
+  - {name: '', urdf: ''}

@@ -1,0 +1,4 @@
+cell: c
+seed: 99999999999999999999999
+robots:
+  - {name: r, urdf: r.urdf}

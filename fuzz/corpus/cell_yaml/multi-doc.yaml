@@ -1,0 +1,3 @@
+cell: c
+---
+cell: d

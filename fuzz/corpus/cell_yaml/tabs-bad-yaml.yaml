@@ -1,0 +1,4 @@
+cell: c
+robots:
+	- name: r
+  urdf: [

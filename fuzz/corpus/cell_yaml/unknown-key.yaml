@@ -1,0 +1,4 @@
+cell: c
+colour: red
+robots:
+  - {name: r, urdf: r.urdf}

@@ -1,0 +1,3 @@
+﻿program: p
+steps:
+  - wait: 1

@@ -1,0 +1,1 @@
+program: psteps:  - ptp: {joint_a1: 1}

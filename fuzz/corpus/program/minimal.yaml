@@ -1,0 +1,3 @@
+program: p
+steps:
+  - ptp: {joint_a1: 10}

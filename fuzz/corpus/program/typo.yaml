@@ -1,0 +1,3 @@
+program: p
+stesp:
+  - wait: 1

@@ -1,0 +1,4 @@
+program: p
+robot: r2
+steps:
+  - wait: 0

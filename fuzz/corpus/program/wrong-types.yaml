@@ -1,0 +1,3 @@
+program: [p]
+steps: {a: 1}
+start_deg: 5

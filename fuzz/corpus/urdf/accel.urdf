@@ -1,0 +1,1 @@
+<robot name="r" xmlns:twin="x"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="0" upper="1" velocity="1" effort="1"/><twin:acceleration value="-nan"/></joint></robot>

@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><origin xyz="0,1 0 0"/><parent link="a"/><child link="b"/><limit lower="-1,5" upper="1,5" velocity="1" effort="1"/></joint></robot>

@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"><visual><geometry><mesh filename="../../etc/passwd"/></geometry></visual><collision><geometry><mesh filename="file:///etc/x.stl" scale="0 -1 nan"/></geometry></collision></link></robot>

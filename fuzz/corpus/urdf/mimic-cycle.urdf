@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="0" upper="1" velocity="1" effort="1"/><mimic joint="k"/></joint><joint name="k" type="revolute"><parent link="b"/><child link="c"/><limit lower="0" upper="1" velocity="1" effort="1"/><mimic joint="j"/></joint></robot>

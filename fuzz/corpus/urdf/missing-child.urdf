@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"/><joint name="j" type="fixed"><parent link="a"/><child link="nope"/></joint></robot>

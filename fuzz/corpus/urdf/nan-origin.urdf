@@ -1,0 +1,1 @@
+<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="fixed"><origin xyz="nan 0 inf" rpy="0 0 1e308"/><parent link="a"/><child link="b"/></joint></robot>
