@@ -13,6 +13,11 @@
 
 namespace twin {
 
+// Bounds for grids that a file implies by its scan/row/col values without declaring them.
+constexpr std::int32_t kMaxUndeclaredScans = 65536;
+constexpr std::int32_t kMaxUndeclaredGridSide = 1 << 20;
+constexpr std::int64_t kMaxUndeclaredGridCells = std::int64_t(1) << 30;
+
 const char* toString(PointFormat format) {
   switch (format) {
     case PointFormat::kPly: return "ply";
@@ -92,6 +97,9 @@ bool PointReader::fill(PointCloud& cloud, std::size_t first) {
     // Grid indices are checked against declared grids here, once for all formats; PTX decoders
     // produce them from the grid itself.
     const bool check_grid = info.attributes.grid_index && info.grids_declared;
+    // Without declared grids the indices size the grids readPointCloud makes: bound them here so a
+    // lying file cannot ask for 2^31 scans or rows (found by fuzzing).
+    const bool bound_grid = info.attributes.grid_index && !info.grids_declared;
     const bool crop = options_.crop.active();
     std::size_t w = first;
     for (std::size_t i = first; i < first + n; ++i) {
@@ -104,6 +112,17 @@ bool PointReader::fill(PointCloud& cloud, std::size_t first) {
                            "a cell of the declared grids (" + std::to_string(info.scans.size()) +
                                " scans)",
                            "scan " + std::to_string(s) + " row " + std::to_string(r) + " col " +
+                               std::to_string(c));
+        }
+      }
+      if (bound_grid) {
+        const std::int32_t sc = cloud.scan_index[i], r = cloud.row[i], c = cloud.col[i];
+        if (sc < 0 || sc >= kMaxUndeclaredScans || r < 0 || c < 0 || r >= kMaxUndeclaredGridSide ||
+            c >= kMaxUndeclaredGridSide) {
+          throw InputError(file, decoder_->placeOf(i - first), "scan/row/col",
+                           "scan 0.." + std::to_string(kMaxUndeclaredScans - 1) + ", row and col 0.." +
+                               std::to_string(kMaxUndeclaredGridSide - 1),
+                           "scan " + std::to_string(sc) + " row " + std::to_string(r) + " col " +
                                std::to_string(c));
         }
       }
@@ -151,8 +170,9 @@ std::unique_ptr<PointReader> openPointReader(const std::filesystem::path& file,
 
 namespace {
 
-// Grids for files with scan/row/col but no declared grids: just large enough for the indices.
-void synthesizeGrids(PointCloud& cloud) {
+// Grids for files with scan/row/col but no declared grids: just large enough for the indices
+// (which PointReader bounded), and refused when their cells would not fit in memory.
+void synthesizeGrids(PointCloud& cloud, const std::string& file) {
   cloud.scans.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const auto s = std::size_t(cloud.scan_index[i]);
@@ -160,6 +180,12 @@ void synthesizeGrids(PointCloud& cloud) {
     ScanGrid& g = cloud.scans[s];
     g.rows = std::max(g.rows, cloud.row[i] + 1);
     g.cols = std::max(g.cols, cloud.col[i] + 1);
+  }
+  std::int64_t cells = 0;
+  for (const ScanGrid& g : cloud.scans) cells += g.cellCount();
+  if (cells > kMaxUndeclaredGridCells) {
+    throw InputError(file, "", "scan/row/col", "grids of at most " + std::to_string(kMaxUndeclaredGridCells) +
+                     " cells (declare them with twin_scan comments)", std::to_string(cells) + " cells");
   }
 }
 
@@ -251,7 +277,7 @@ PointCloud readPointCloud(const std::filesystem::path& file, const PointReadOpti
     if (progress) progress(reader->stats().bytes, info.file_bytes);
   }
   cloud.scans = info.scans;
-  if (cloud.hasGridIndex() && !info.grids_declared) synthesizeGrids(cloud);
+  if (cloud.hasGridIndex() && !info.grids_declared) synthesizeGrids(cloud, file.string());
   buildGrids(cloud, file.string());
   if (stats) *stats = reader->stats();
   return cloud;

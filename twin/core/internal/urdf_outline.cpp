@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string_view>
 
@@ -390,7 +391,39 @@ void checkTree(Checker& c, UrdfOutline& out, const std::vector<const TiXmlElemen
 
 }  // namespace
 
+// TinyXML 2.6 reads past the end of the text on invalid or truncated UTF-8 (found by fuzzing under
+// ASan), and urdfdom parses with it too: only strict UTF-8 without NUL bytes goes on.
+void checkUtf8(const std::string& text, const std::string& file) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    std::size_t len = 0;
+    if (c == 0) {
+      len = 0;
+    } else if (c < 0x80) {
+      len = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+    }
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (b[i + k] & 0xC0) == 0x80;
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", unsigned(c));
+      throw InputError(file, "byte " + std::to_string(i), "encoding", "UTF-8 text",
+                       c == 0 ? std::string("a NUL byte") : std::string("the byte ") + hex);
+    }
+    i += len;
+  }
+}
+
 UrdfOutline outlineUrdf(const std::string& xml, const std::string& file) {
+  checkUtf8(xml, file);
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {

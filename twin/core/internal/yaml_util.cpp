@@ -1,6 +1,9 @@
 #include "twin/core/internal/yaml_util.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
+
+#include <sstream>
 
 #include <map>
 
@@ -9,6 +12,35 @@
 
 namespace twin::internal {
 namespace {
+
+// Counts documents and notes where the second one starts; builds nothing.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int documents = 0;
+  bool second_seen = false;
+  YAML::Mark second_start;  // the first node of the second document
+  void OnDocumentStart(const YAML::Mark&) override { ++documents; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { note(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void note(const YAML::Mark& m) {
+    if (documents == 2 && !second_seen) {
+      second_seen = true;
+      second_start = m;
+    }
+  }
+};
 
 constexpr int kMaxDepth = 64;  // our configs nest 4-5 levels; deeper input is an attack or a bug
 
@@ -95,16 +127,23 @@ ConfigNode convert(const YAML::Node& node, const std::string& file, const std::s
 }  // namespace
 
 ConfigNode parseYamlToConfigNode(const std::string& text, const std::string& name_for_errors) {
+  // yaml-cpp 0.7's LoadAll loops forever, adding empty documents, on a stray ',' where a document
+  // should start (found by fuzzing): count the documents with the event parser, stopping at two.
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents > 1) {
+      throw InputError(name_for_errors, lineRef(lineOf(counter.second_start, 1)), "YAML",
+                       "a single YAML document", "a second document");
+    }
+    if (counter.documents == 1) docs.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
     throw InputError(name_for_errors, lineRef(lineOf(e.mark, 1)), "YAML", "well-formed YAML",
                      e.msg);
-  }
-  if (docs.size() > 1) {
-    throw InputError(name_for_errors, lineRef(lineOf(docs[1].Mark(), 1)), "YAML",
-                     "a single YAML document", std::to_string(docs.size()) + " documents");
   }
   if (docs.empty()) {
     ConfigNode empty;
