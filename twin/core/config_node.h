@@ -25,6 +25,15 @@ class ConfigNode {
  public:
   enum class Kind { kNull, kScalar, kSequence, kMap };
 
+  // Declared here and defaulted after the class: ConfigNode holds vectors of itself, which
+  // libstdc++ 12 under clang's C++20 only accepts once the type is complete.
+  ConfigNode();
+  ~ConfigNode();
+  ConfigNode(const ConfigNode&);
+  ConfigNode(ConfigNode&&) noexcept;
+  ConfigNode& operator=(const ConfigNode&);
+  ConfigNode& operator=(ConfigNode&&) noexcept;
+
   Kind kind = Kind::kNull;
   std::string file;  // for messages
   std::string path;  // "robots[1].base.xyz"; empty for the document root
@@ -74,6 +83,13 @@ class ConfigNode {
   bool getBool(std::string_view key, bool fallback) const;
   std::string getString(std::string_view key, const std::string& fallback) const;
 };
+
+inline ConfigNode::ConfigNode() = default;
+inline ConfigNode::~ConfigNode() = default;
+inline ConfigNode::ConfigNode(const ConfigNode&) = default;
+inline ConfigNode::ConfigNode(ConfigNode&&) noexcept = default;
+inline ConfigNode& ConfigNode::operator=(const ConfigNode&) = default;
+inline ConfigNode& ConfigNode::operator=(ConfigNode&&) noexcept = default;
 
 // The configured pose {xyz: [x, y, z] (m), rpy_deg: [roll, pitch, yaw] (deg)} (both optional, zero
 // by default; no other keys). rpy is URDF's fixed-axis convention: R = Rz(yaw) Ry(pitch) Rx(roll).

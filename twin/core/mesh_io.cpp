@@ -348,7 +348,9 @@ Mesh collectScene(const fs::path& file, const aiScene& scene, const Eigen::Matri
   std::vector<std::pair<const aiNode*, Eigen::Matrix4d>> stack;
   stack.emplace_back(scene.mRootNode, after * toEigen(scene.mRootNode->mTransformation) * before);
   while (!stack.empty()) {
-    auto [node, T] = stack.back();
+    // Plain variables, not a structured binding: clang before 16 cannot capture those in lambdas.
+    const aiNode* node = stack.back().first;
+    const Eigen::Matrix4d T = stack.back().second;
     stack.pop_back();
     const bool mirrored = T.topLeftCorner<3, 3>().determinant() < 0.0;
     for (unsigned i = 0; i < node->mNumMeshes; ++i) {
