@@ -216,21 +216,11 @@ class PcdDecoder final : public PointDecoder {
 
   void decodeBinary(PointCloud& out, std::size_t first, std::size_t n) {
     const std::size_t stride = header_.record_bytes;
-    std::size_t done = 0;
-    while (done < n) {
-      const std::size_t want = std::min<std::size_t>((n - done) * stride, std::max<std::size_t>(stride, 4u << 20));
-      std::string_view buf = source_.peek(want);
-      const std::size_t k = std::min(n - done, buf.size() / stride);
-      if (k == 0) {
-        fail("point " + std::to_string(chunk_first_ + done) + " (byte " + std::to_string(source_.offset()) + ")",
-             "point data", "a complete point of " + std::to_string(stride) + " bytes", "the end of the file");
-      }
-      if (auto bad = decodeRecords(buf.data(), k, slots_, false, out, first + done)) {
-        bad->record += done;
-        report(*bad);
-      }
-      source_.consume(k * stride);
-      done += k;
+    const RecordStreamResult r = decodeRecordStream(source_, stride, slots_, false, out, first, n);
+    if (r.bad) report(*r.bad);
+    if (r.done < n) {
+      fail("point " + std::to_string(chunk_first_ + r.done) + " (byte " + std::to_string(source_.offset()) + ")",
+           "point data", "a complete point of " + std::to_string(stride) + " bytes", "the end of the file");
     }
   }
 

@@ -224,22 +224,12 @@ class PlyDecoder final : public PointDecoder {
 
   void decodeFixed(PointCloud& out, std::size_t first, std::size_t n) {
     const std::size_t stride = layout_.stride;
-    std::size_t done = 0;
-    while (done < n) {
-      const std::size_t want = std::min<std::size_t>((n - done) * stride, std::max<std::size_t>(stride, 4u << 20));
-      std::string_view buf = source_.peek(want);
-      const std::size_t k = std::min(n - done, buf.size() / stride);
-      if (k == 0) {
-        const std::uint64_t v = chunk_first_ + done;
-        fail("vertex " + std::to_string(v) + " (byte " + std::to_string(source_.offset()) + ")",
-             "vertex data", "a complete vertex of " + std::to_string(stride) + " bytes",
-             "the end of the file at byte " + std::to_string(source_.offset() + buf.size()));
-      }
-      if (auto bad = decodeRecords(buf.data(), k, layout_.slots, swap_, out, first + done)) {
-        report(*bad, done + bad->record);
-      }
-      source_.consume(k * stride);
-      done += k;
+    const RecordStreamResult r = decodeRecordStream(source_, stride, layout_.slots, swap_, out, first, n);
+    if (r.bad) report(*r.bad, r.bad->record);
+    if (r.done < n) {
+      fail("vertex " + std::to_string(chunk_first_ + r.done) + " (byte " + std::to_string(source_.offset()) + ")",
+           "vertex data", "a complete vertex of " + std::to_string(stride) + " bytes",
+           "the end of the file at byte " + std::to_string(source_.offset() + r.bytes_seen));
     }
   }
 

@@ -1,5 +1,7 @@
 #include "twin/core/internal/point_binary_records.h"
 
+#include "twin/core/internal/point_byte_source.h"
+
 #include <cfloat>
 #include <charconv>
 #include <cmath>
@@ -277,6 +279,30 @@ std::optional<BadValue> decodeRecords(const char* data, std::size_t n,
     }
   }
   return std::nullopt;
+}
+
+RecordStreamResult decodeRecordStream(ByteSource& source, std::size_t stride,
+                                      const std::vector<FieldSlot>& slots, bool swap_bytes,
+                                      PointCloud& chunk, std::size_t first, std::size_t n) {
+  RecordStreamResult result;
+  while (result.done < n) {
+    const std::size_t want =
+        std::min<std::size_t>((n - result.done) * stride, std::max<std::size_t>(stride, 4u << 20));
+    const std::string_view buf = source.peek(want);
+    const std::size_t k = std::min(n - result.done, buf.size() / stride);
+    if (k == 0) {
+      result.bytes_seen = buf.size();
+      return result;
+    }
+    if (auto bad = decodeRecords(buf.data(), k, slots, swap_bytes, chunk, first + result.done)) {
+      bad->record += result.done;
+      result.bad = std::move(bad);
+      return result;
+    }
+    source.consume(k * stride);
+    result.done += k;
+  }
+  return result;
 }
 
 }  // namespace twin::pointio

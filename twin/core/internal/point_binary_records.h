@@ -55,6 +55,24 @@ std::optional<BadValue> decodeRecords(const char* data, std::size_t n,
                                       const std::vector<FieldSlot>& slots, bool swap_bytes,
                                       PointCloud& chunk, std::size_t first);
 
+class ByteSource;
+
+// Where a stream of fixed-stride records stopped: all `n` decoded (done == n), the file ended
+// after `done` complete records (`bytes_seen` bytes were left), or a bad value (record index
+// among the n).
+struct RecordStreamResult {
+  std::size_t done = 0;
+  std::size_t bytes_seen = 0;
+  std::optional<BadValue> bad;
+};
+
+// Reads n records of `stride` bytes from `source` in blocks of about 4 MB and decodes them into
+// chunk entries [first, first + n), consuming what it decodes. PLY binary and PCD binary share it;
+// each turns an early end or a bad value into its own message.
+RecordStreamResult decodeRecordStream(ByteSource& source, std::size_t stride,
+                                      const std::vector<FieldSlot>& slots, bool swap_bytes,
+                                      PointCloud& chunk, std::size_t first, std::size_t n);
+
 // Stores `value` at p in little or big endian and returns p + sizeof(T).
 template <typename T>
 inline char* putScalar(char* p, T value, bool big_endian) {
