@@ -22,13 +22,6 @@ struct Case {
   fs::path must_not_exist;  // output that must not appear (may be empty)
 };
 
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 TEST(CliBadInput, ExitTwoWithOneLineAndNoOutput) {
@@ -37,7 +30,7 @@ TEST(CliBadInput, ExitTwoWithOneLineAndNoOutput) {
   PointCloud cloud;
   for (int i = 0; i < 100; ++i) cloud.positions.emplace_back(float(i), 0.5f * float(i), 1.0f);
   writePointCloud(dir / "good.ply", cloud);
-  const std::string good = readAll(dir / "good.ply");
+  const std::string good = readFileBytes(dir / "good.ply");
   write(dir / "truncated.ply", good.substr(0, good.size() - 7));
   write(dir / "overflow.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999999999999\n"
                               "property float x\nproperty float y\nproperty float z\nend_header\n");
@@ -78,7 +71,7 @@ TEST(CliBadInput, ExitTwoWithOneLineAndNoOutput) {
     const fs::path err = dir / "stderr.txt";
     const std::string cmd = twinBinary().string() + " " + c.args + " 2> " + err.string() + " > /dev/null";
     const int rc = std::system(cmd.c_str());
-    const std::string msg = readAll(err);
+    const std::string msg = readFileBytes(err);
     EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << c.name << ": " << msg;
     EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << c.name << ": " << msg;
     EXPECT_NE(msg.find(c.message), std::string::npos) << c.name << ": " << msg;
@@ -88,7 +81,7 @@ TEST(CliBadInput, ExitTwoWithOneLineAndNoOutput) {
   for (const auto& e : fs::directory_iterator(dir)) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
-  EXPECT_EQ(readAll(dir / "good.ply"), good);  // the input survived "output equal to the input"
+  EXPECT_EQ(readFileBytes(dir / "good.ply"), good);  // the input survived "output equal to the input"
 }
 
 }  // namespace

@@ -34,11 +34,6 @@ void writeText(const fs::path& p, const std::string& text) {
   ASSERT_TRUE(out.good()) << p;
 }
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 Json poseJson(const Eigen::Isometry3d& T) {
   Json a = Json::array();
   for (int r = 0; r < 4; ++r) {
@@ -206,8 +201,8 @@ TwinRun runTwin(const std::string& args, const fs::path& scratch) {
   const int raw = std::system(cmd.str().c_str());
   TwinRun r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = readText(out);
-  r.err = readText(err);
+  r.out = test::readFileBytes(out);
+  r.err = test::readFileBytes(err);
   return r;
 }
 
@@ -218,7 +213,7 @@ TEST(TwinEval, FullReportHasEveryFigure) {
   const Cell cell = writeCell(dir);
   const TwinRun run = runTwin(evalArgs(cell) + " --json \"" + (dir / "eval.json").string() + "\"", dir);
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_EQ(readText(dir / "eval.json"), run.out);
+  EXPECT_EQ(test::readFileBytes(dir / "eval.json"), run.out);
   const Json doc = Json::parse(run.out);
   std::vector<std::string> keys;
   for (auto it = doc.begin(); it != doc.end(); ++it) keys.push_back(it.key());
@@ -463,10 +458,10 @@ TEST(TwinEval, MissingFoldersAndJsonOverInput) {
   const Cell c = writeCell(dir, true, false, false);
   EXPECT_EQ(runTwin("eval \"" + (dir / "nope").string() + "\" --truth \"" + c.truth.string() + "\"", dir).status, 2);
   EXPECT_EQ(runTwin("eval \"" + c.out.string() + "\" --truth \"" + (dir / "nope").string() + "\"", dir).status, 2);
-  const std::string before = readText(c.out / "fit.json");
+  const std::string before = test::readFileBytes(c.out / "fit.json");
   const TwinRun run = runTwin(evalArgs(c) + " --json \"" + (c.out / "fit.json").string() + "\"", dir);
   EXPECT_EQ(run.status, 2);
-  EXPECT_EQ(readText(c.out / "fit.json"), before);
+  EXPECT_EQ(test::readFileBytes(c.out / "fit.json"), before);
 }
 
 }  // namespace

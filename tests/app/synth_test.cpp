@@ -21,13 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 struct CommandRun {
   int status;
   std::string err;
@@ -37,7 +30,7 @@ CommandRun runTwin(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
   const std::string cmd = twinBinary().string() + " " + args + " 2> " + err.string() + " > /dev/null";
   const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, readAll(err)};
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, readFileBytes(err)};
 }
 
 // A compact cell on the demo robot: floor, a static pack on the upper arm, a short dynamic pack
@@ -102,7 +95,7 @@ TEST_F(SynthTest, WritesTheContractFiles) {
     EXPECT_TRUE(fs::is_regular_file(dir_ / "a" / f)) << f;
   }
   // The cell for twin build names the scans and robots and none of the truth.
-  const std::string cell = readAll(dir_ / "a" / "cell.yaml");
+  const std::string cell = readFileBytes(dir_ / "a" / "cell.yaml");
   EXPECT_NE(cell.find("scans/s1.ptx"), std::string::npos);
   EXPECT_EQ(cell.find("truth"), cell.find("truth of this cell"));  // only in the header comment
   EXPECT_EQ(cell.find("joints_deg"), std::string::npos);
@@ -114,16 +107,16 @@ TEST_F(SynthTest, SameSeedSameBytesWithAnyThreadCount) {
   ASSERT_EQ(second_.status, 0) << second_.err;
   for (const char* f : {"cell.yaml", "scans/s1.ptx", "truth/state.json", "truth/labels.ply", "truth/harness.json",
                         "truth/meshes/harness_1.stl"}) {
-    EXPECT_EQ(readAll(dir_ / "a" / f), readAll(dir_ / "b" / f)) << f;
+    EXPECT_EQ(readFileBytes(dir_ / "a" / f), readFileBytes(dir_ / "b" / f)) << f;
   }
   const CommandRun other = runTwin("synth " + (dir_ / "cell.yaml").string() + " --seed 8 --out " + (dir_ / "c").string(), dir_);
   ASSERT_EQ(other.status, 0) << other.err;
-  EXPECT_NE(readAll(dir_ / "a" / "scans/s1.ptx"), readAll(dir_ / "c" / "scans/s1.ptx"));
+  EXPECT_NE(readFileBytes(dir_ / "a" / "scans/s1.ptx"), readFileBytes(dir_ / "c" / "scans/s1.ptx"));
 }
 
 TEST_F(SynthTest, TruthAgreesWithAnIndependentPosing) {
   ASSERT_EQ(first_.status, 0) << first_.err;
-  const auto state = nlohmann::json::parse(readAll(dir_ / "a" / "truth/state.json"));
+  const auto state = nlohmann::json::parse(readFileBytes(dir_ / "a" / "truth/state.json"));
   ASSERT_EQ(state["robots"].size(), 1u);
   EXPECT_NEAR(state["robots"][0]["joints"]["joint_a3"]["deg"].get<double>(), 15.0, 1e-9);
   EXPECT_NEAR(state["robots"][0]["base"]["xyz"][0].get<double>(), 0.05, 1e-12);  // truth base = robots[].base
@@ -157,7 +150,7 @@ TEST_F(SynthTest, TruthAgreesWithAnIndependentPosing) {
   // Range noise here is under 2 mm (1 sigma at ~4 m); 5 sigma bounds every point.
   EXPECT_LT(worst, 0.01);
 
-  const auto harness = nlohmann::json::parse(readAll(dir_ / "a" / "truth/harness.json"));
+  const auto harness = nlohmann::json::parse(readFileBytes(dir_ / "a" / "truth/harness.json"));
   ASSERT_EQ(harness["harnesses"].size(), 2u);
   const auto& loop = harness["harnesses"][1];
   EXPECT_EQ(loop["kind"], "dynamic");

@@ -26,10 +26,6 @@ namespace twin {
 namespace {
 namespace fs = std::filesystem;
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 void writeBytes(const fs::path& p, const std::string& s) {
   std::ofstream out(p, std::ios::binary);
   out << s;
@@ -72,9 +68,9 @@ TEST(MeshExport, RoundTripsThroughEveryFormat) {
     SCOPED_TRACE(ext);
     const fs::path file = dir / (std::string("solid") + ext);
     exportMesh(m, file);
-    const std::string bytes = readBytes(file);
+    const std::string bytes = test::readFileBytes(file);
     exportMesh(m, dir / (std::string("again") + ext));
-    EXPECT_TRUE(bytes == readBytes(dir / (std::string("again") + ext))) << "not deterministic";
+    EXPECT_TRUE(bytes == test::readFileBytes(dir / (std::string("again") + ext))) << "not deterministic";
     const MeshImportResult r = importMesh(file);
     EXPECT_EQ(r.degenerate_dropped, 0u);
     ASSERT_EQ(r.mesh.triangles.size(), m.triangles.size());
@@ -100,8 +96,8 @@ TEST(MeshExport, RoundTripsThroughEveryFormat) {
       EXPECT_NEAR((r.mesh.bounds().max() - m.bounds().max()).norm(), 0.0, 1e-6);
     }
   }
-  EXPECT_EQ(readBytes(dir / "solid.stl").size(), 84 + 50 * m.triangles.size());
-  EXPECT_NE(readBytes(dir / "solid.stl").rfind("solid", 0), 0u) << "binary STL must not start with solid";
+  EXPECT_EQ(test::readFileBytes(dir / "solid.stl").size(), 84 + 50 * m.triangles.size());
+  EXPECT_NE(test::readFileBytes(dir / "solid.stl").rfind("solid", 0), 0u) << "binary STL must not start with solid";
 }
 
 TEST(MeshExport, ObjAndPlyHoldExactDoubles) {
@@ -109,7 +105,7 @@ TEST(MeshExport, ObjAndPlyHoldExactDoubles) {
   Mesh m = makeBox({1.0, 1.0, 1.0});
   m.vertices[0] = Eigen::Vector3d(-0.1 - 1e-13, 1.0 / 3.0, -std::sqrt(2.0));
   exportMesh(m, dir / "x.obj");
-  std::istringstream obj(readBytes(dir / "x.obj"));
+  std::istringstream obj(test::readFileBytes(dir / "x.obj"));
   obj.imbue(std::locale::classic());
   std::string line;
   std::getline(obj, line);  // comment
@@ -121,7 +117,7 @@ TEST(MeshExport, ObjAndPlyHoldExactDoubles) {
     EXPECT_EQ(Eigen::Vector3d(x, y, z), v);
   }
   exportMesh(m, dir / "x.ply");
-  const std::string ply = readBytes(dir / "x.ply");
+  const std::string ply = test::readFileBytes(dir / "x.ply");
   const std::size_t body = ply.find("end_header\n") + 11;
   ASSERT_EQ(ply.size(), body + 8 * 24 + 12 * 13);
   double v[3];
@@ -134,7 +130,7 @@ TEST(MeshExport, GlbIsValidGltf2) {
   const Mesh m = makeBox({0.2, 0.4, 0.6});
   exportGlbScene({{"box", m, {1, 0, 0, 1}}, {"ball", makeSphere(0.1, 8, 4), {0, 1, 0, 0.5}}},
                  dir / "scene.glb");
-  const std::string b = readBytes(dir / "scene.glb");
+  const std::string b = test::readFileBytes(dir / "scene.glb");
   auto u32 = [&](std::size_t at) {
     std::uint32_t v;
     std::memcpy(&v, b.data() + at, 4);
@@ -287,7 +283,7 @@ struct UrdfMeshRef {
 };
 std::map<std::string, UrdfMeshRef> urdfMeshes(const fs::path& urdf, const std::string& kind) {
   // A plain scan is enough for these expanded URDFs (the URDF loader is tested elsewhere).
-  const std::string text = readBytes(urdf);
+  const std::string text = test::readFileBytes(urdf);
   std::map<std::string, UrdfMeshRef> out;
   const std::regex link_re(R"re(<link\s+name="([^"]+)"\s*>([\s\S]*?)</link>)re");
   const std::regex block_re("<" + kind + R"((?:\s[^>]*)?>([\s\S]*?)</)" + kind + ">");

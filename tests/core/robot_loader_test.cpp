@@ -19,11 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 std::size_t countOccurrences(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
@@ -71,7 +66,7 @@ TEST(RobotLoaderTest, EverySharedRobotLoadsWithMeshes) {
     const fs::path urdf = sharedUrdf(c);
     ASSERT_TRUE(fs::exists(urdf)) << "shared assets missing: " << urdf;
     const RobotModel robot = loadRobotModel(urdf);
-    const std::string text = readText(urdf);
+    const std::string text = test::readFileBytes(urdf);
     EXPECT_EQ(int(robot.links.size()), c.links);
     EXPECT_EQ(int(robot.joints.size()), c.joints);
     EXPECT_EQ(robot.dof(), c.dof);
