@@ -2,6 +2,7 @@
 #include <limits>
 
 #include "twin/app/internal/describe.h"
+#include "twin/app/internal/json_geometry.h"
 #include "twin/app/progress.h"
 #include "twin/core/cell_config.h"
 #include "twin/core/config_node.h"
@@ -20,22 +21,13 @@ namespace {
 using json = nlohmann::ordered_json;
 
 // Six significant digits are what a person reads; files carry full precision elsewhere.
-double r6(double v) {
-  if (!std::isfinite(v)) return v;
-  if (std::abs(v) < 1e-12) return 0.0;  // also turns -0 into 0
-  const double scale = std::pow(10.0, 5 - int(std::floor(std::log10(std::abs(v)))));
-  const double r = std::round(v * scale) / scale;
-  return r == 0.0 ? 0.0 : r;
-}
-json vec(const Eigen::Vector3d& v) { return json::array({r6(v.x()), r6(v.y()), r6(v.z())}); }
+double r6(double v) { return roundSignificant(v, 6); }
+json vec(const Eigen::Vector3d& v) { return vec3Json(v, 6); }
 json bounds(const Eigen::AlignedBox3d& b) {
   if (b.isEmpty()) return json::object();
   return {{"min", vec(b.min())}, {"max", vec(b.max())}, {"size", vec(b.sizes())}};
 }
-json pose(const Eigen::Isometry3d& T) {
-  const Eigen::Vector3d rpy = rpyFromRotation(T.linear()) * 180.0 / M_PI;
-  return {{"xyz", vec(T.translation())}, {"rpy_deg", vec(rpy)}};
-}
+json pose(const Eigen::Isometry3d& T) { return poseJson(T, 6); }
 
 json describeGeometry(const LinkGeometry& g) {
   json out = {{"triangles", g.mesh.triangles.size()}, {"vertices", g.mesh.vertices.size()}};

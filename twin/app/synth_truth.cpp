@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twin/app/internal/json_geometry.h"
 #include "twin/app/internal/yaml_emit.h"
 #include "twin/core/config_node.h"
 #include "twin/core/mesh_io.h"
@@ -11,18 +12,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json matrix(const Eigen::Isometry3d& T) {
-  json m = json::array();
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m.push_back(T.matrix()(r, c));
-  }
-  return m;
-}
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-json readablePose(const Eigen::Isometry3d& T) {
-  const Eigen::Vector3d rpy = rpyFromRotation(T.linear()) * 180.0 / M_PI;
-  return {{"xyz", vec(T.translation())}, {"rpy_deg", vec(rpy)}};
-}
+json vec(const Eigen::Vector3d& v) { return vec3Json(v); }
 // Relative to the output folder when they share more than the root (the cell and its scans move
 // together with the project); absolute otherwise.
 std::string relativeTo(const std::filesystem::path& p, const std::filesystem::path& folder) {
@@ -57,15 +47,15 @@ std::string truthStateJson(const CellConfig& cell, const std::vector<RobotModel>
     }
     rs.push_back({{"name", scene.robots[r].name},
                   {"urdf", std::filesystem::absolute(cell.robots[r].urdf).lexically_normal().string()},
-                  {"T_world_base", matrix(scene.robots[r].T_world_base)},
-                  {"base", readablePose(scene.robots[r].T_world_base)},
+                  {"T_world_base", matrixJson(scene.robots[r].T_world_base)},
+                  {"base", poseJson(scene.robots[r].T_world_base)},
                   {"joints", joints},
                   {"unobservable_joints", json::array()}});
   }
   doc["robots"] = rs;
   json clamps = json::array();
   for (const auto& c : scene.clamps) {
-    clamps.push_back({{"name", c.name}, {"robot", c.robot}, {"link", c.link}, {"T_world_clamp", matrix(c.T_world_clamp)}});
+    clamps.push_back({{"name", c.name}, {"robot", c.robot}, {"link", c.link}, {"T_world_clamp", matrixJson(c.T_world_clamp)}});
   }
   doc["clamps"] = clamps;
   return doc.dump(1) + "\n";

@@ -1,5 +1,7 @@
 #include "twin/app/internal/yaml_emit.h"
 
+#include "twin/app/internal/json_geometry.h"
+
 #include <cmath>
 
 #include "twin/core/internal/text_input.h"
@@ -10,9 +12,7 @@ std::string yamlNumber(double v) {
   if (std::abs(v) < 1e-12) return "0";
   // 12 significant digits: far below any physical precision here, and a pose read as 90 deg and
   // written back stays 90 instead of 89.99999999999999.
-  const double scale = std::pow(10.0, 11 - int(std::floor(std::log10(std::abs(v)))));
-  const double rounded = std::round(v * scale) / scale;
-  return internal::formatDouble(std::isfinite(rounded) ? rounded : v);
+  return internal::formatDouble(roundSignificant(v, 12));
 }
 
 std::string yamlScalar(const std::string& text) {
