@@ -5,7 +5,7 @@ seed: 12
 robots:
   - name: r1
     urdf: ../../../shared/assets/robots/kuka_kr16_2/kuka_kr16_2.urdf
-    base: {xyz: [0.2, 0.0, 0.0], rpy_deg: [0, 0, 20]}
+    base: {xyz: [0.2, 0.0, 0.4], rpy_deg: [0, 0, 20]}   # rough: the pedestal height known to 0.1 m
 truth:
   r1:
     base: {xyz: [0, 0, 0.5], rpy_deg: [0, 0, 0]}

@@ -29,5 +29,6 @@ CommandSpec infoCommand();
 CommandSpec convertCommand();
 CommandSpec synthCommand();
 CommandSpec evalCommand();
+CommandSpec fitCommand();
 
 }  // namespace twin::app

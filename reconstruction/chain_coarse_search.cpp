@@ -1,0 +1,307 @@
+#include "reconstruction/chain_coarse_search.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "reconstruction/internal/chain_model.h"
+#include "twin/core/error.h"
+#include "twin/core/kinematics.h"
+
+namespace twin {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Scorer {
+  const LinkSurfaceSamples& samples;
+  const ScanDistanceField& field;
+  const std::vector<Eigen::Vector3d>& stations;
+  double tau;
+
+  // Mean truncated-quadratic cost of the group's station-facing samples; 1 (the worst) when hardly
+  // any sample faces a station, so that hiding a link from every scanner is never a good pose.
+  double operator()(const std::vector<int>& links, const std::vector<Eigen::Isometry3d>& T) const {
+    double cost = 0.0;
+    std::size_t visible = 0, total = 0;
+    for (int l : links) {
+      const LinkSamples& ls = samples.links[std::size_t(l)];
+      const Eigen::Isometry3d& P = T[std::size_t(l)];
+      total += ls.size();
+      for (std::size_t i = 0; i < ls.size(); ++i) {
+        const Eigen::Vector3d x = P * ls.points[i];
+        if (!stations.empty()) {
+          const Eigen::Vector3d n = P.linear() * ls.normals[i];
+          bool faces = false;
+          for (const Eigen::Vector3d& s : stations)
+            if (n.dot(s - x) > 0.0) {
+              faces = true;
+              break;
+            }
+          if (!faces) continue;
+        }
+        const double d = std::min(field.distance(x), tau) / tau;
+        cost += d * d;
+        ++visible;
+      }
+    }
+    if (total == 0) return 0.0;  // a group without geometry says nothing (flat)
+    if (visible < std::max<std::size_t>(10, total / 10)) return 1.0;
+    return cost / double(visible);
+  }
+};
+
+struct BasePose {
+  Eigen::Vector4d p = Eigen::Vector4d::Zero();  // dx, dy, dz (m), yaw (rad) in the rough base frame
+  double score = 1e300;
+};
+
+Eigen::Isometry3d basePose(const Eigen::Isometry3d& T_rough, const Eigen::Vector4d& p) {
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  D.translation() = p.head<3>();
+  D.linear() = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T_rough * D;
+}
+
+// Scores of many base poses, in parallel, each into its own slot (same result with any threads).
+void scoreBases(std::vector<BasePose>& poses, const RobotModel& robot, const Scorer& score,
+                const std::vector<int>& base_links, const Eigen::Isometry3d& T_rough,
+                const Eigen::VectorXd& q0) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 64),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        poses[i].score =
+                            score(base_links, forwardKinematics(robot, basePose(T_rough, poses[i].p), q0));
+                    });
+}
+
+bool separated(const Eigen::Vector4d& a, const Eigen::Vector4d& b, double dist_m, double yaw_rad) {
+  return (a.head<3>() - b.head<3>()).norm() > dist_m || std::abs(a[3] - b[3]) > yaw_rad;
+}
+
+// Greedy non-maximum suppression: best first, each kept pose farther than the separation from all
+// kept before it.
+std::vector<BasePose> distinctBest(std::vector<BasePose> poses, std::size_t count, double dist_m, double yaw_rad) {
+  std::stable_sort(poses.begin(), poses.end(), [](const BasePose& a, const BasePose& b) { return a.score < b.score; });
+  std::vector<BasePose> out;
+  for (const BasePose& p : poses) {
+    if (out.size() >= count) break;
+    bool ok = true;
+    for (const BasePose& o : out) ok = ok && separated(p.p, o.p, dist_m, yaw_rad);
+    if (ok) out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<BasePose> searchBase(const RobotModel& robot, const Scorer& score, const std::vector<int>& base_links,
+                                 const Eigen::Isometry3d& T_rough, const Eigen::VectorXd& q0,
+                                 const CoarseSearchParams& prm, std::size_t& evaluations) {
+  const double step = prm.base_xy_step_m, ystep = prm.base_yaw_step_deg * kDeg;
+  const int nxy = int(std::floor(prm.base_xy_range_m / step + 1e-9));
+  const int nz = int(std::floor(prm.base_z_range_m / step + 1e-9));
+  const int nyaw = int(std::floor(prm.base_yaw_range_deg * kDeg / ystep + 1e-9));
+  std::vector<BasePose> grid;
+  for (int iy = -nyaw; iy <= nyaw; ++iy)
+    for (int iz = -nz; iz <= nz; ++iz)
+      for (int ly = -nxy; ly <= nxy; ++ly)
+        for (int lx = -nxy; lx <= nxy; ++lx) {
+          BasePose b;
+          b.p = Eigen::Vector4d(lx * step, ly * step, iz * step, iy * ystep);
+          grid.push_back(b);
+        }
+  scoreBases(grid, robot, score, base_links, T_rough, q0);
+  evaluations += grid.size();
+  std::vector<BasePose> seeds = distinctBest(grid, 8, 2.0 * step, 2.0 * ystep);
+  // Hill climbing on the 80 neighbours at half, then a quarter of the grid step.
+  for (BasePose& s : seeds) {
+    for (double f : {0.5, 0.25}) {
+      const Eigen::Vector4d h(step * f, step * f, step * f, ystep * f);
+      for (int round = 0; round < 20; ++round) {
+        std::vector<BasePose> around;
+        for (int c = 0; c < 81; ++c) {
+          if (c == 40) continue;  // the centre itself
+          Eigen::Vector4d d;
+          int k = c;
+          for (int a = 0; a < 4; ++a, k /= 3) d[a] = double(k % 3 - 1) * h[a];
+          BasePose b;
+          b.p = s.p + d;
+          around.push_back(b);
+        }
+        scoreBases(around, robot, score, base_links, T_rough, q0);
+        evaluations += around.size();
+        const auto best = std::min_element(around.begin(), around.end(),
+                                           [](const BasePose& a, const BasePose& b) { return a.score < b.score; });
+        if (!(best->score < s.score)) break;
+        s = *best;
+      }
+    }
+  }
+  return distinctBest(seeds, std::size_t(std::max(1, prm.base_candidates)), 0.05, 5.0 * kDeg);
+}
+
+struct Beam {
+  Eigen::Isometry3d T_base;
+  Eigen::VectorXd q;
+  std::vector<double> scores;
+  double total = 0.0;  // sum of the scored groups
+  double rank = 0.0;   // total plus the lookahead of the next joint
+};
+
+// Candidate values of joint qi: the whole range (or a window around the guess) at the sweep step.
+std::vector<double> jointSweep(const Joint& j, const std::optional<double>& guess, const CoarseSearchParams& prm,
+                               bool& circular) {
+  const bool prismatic = j.type == JointType::kPrismatic;
+  const double step = prismatic ? prm.joint_step_m : prm.joint_step_deg * kDeg;
+  double lo = j.limits.lower, hi = j.limits.upper;
+  circular = false;
+  if (j.type == JointType::kContinuous || !(std::isfinite(lo) && std::isfinite(hi)) || hi - lo >= 2.0 * M_PI - 1e-9) {
+    if (!prismatic) {
+      lo = std::isfinite(lo) ? lo : -M_PI;
+      hi = lo + 2.0 * M_PI;
+      circular = true;
+    }
+  }
+  if (guess) {
+    const double w = prismatic ? prm.guess_window_m : prm.guess_window_deg * kDeg;
+    if (!circular) {
+      lo = std::max(lo, *guess - w);
+      hi = std::min(hi, *guess + w);
+    } else {
+      lo = *guess - w;
+      hi = *guess + w;
+    }
+    circular = false;
+  }
+  std::vector<double> out;
+  const int n = std::max(1, int(std::floor((hi - lo) / step + 1e-9)) + (circular ? 0 : 1));
+  for (int i = 0; i < n; ++i) out.push_back(lo + step * i);
+  if (!circular && out.back() < hi - 1e-12) out.push_back(hi);
+  return out;
+}
+
+// Local minima of a score curve, best first, at least `separation` samples apart; a flat curve gives
+// evenly spaced samples instead.
+std::vector<std::size_t> pickAngles(const std::vector<double>& s, bool circular, int count, int separation,
+                                    double flat_range, bool& flat) {
+  const auto [mn, mx] = std::minmax_element(s.begin(), s.end());
+  flat = (*mx - *mn) < flat_range;
+  std::vector<std::size_t> out;
+  const std::size_t n = s.size();
+  if (flat) {
+    const std::size_t every = std::max<std::size_t>(1, n / 24);
+    for (std::size_t i = 0; i < n; i += every) out.push_back(i);
+    return out;
+  }
+  std::vector<std::size_t> minima;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool has_l = circular || i > 0, has_r = circular || i + 1 < n;
+    const double l = has_l ? s[(i + n - 1) % n] : 1e300, r = has_r ? s[(i + 1) % n] : 1e300;
+    if (s[i] <= l && s[i] <= r) minima.push_back(i);
+  }
+  std::stable_sort(minima.begin(), minima.end(), [&](std::size_t a, std::size_t b) { return s[a] < s[b]; });
+  for (std::size_t m : minima) {
+    if (int(out.size()) >= count) break;
+    bool ok = true;
+    for (std::size_t o : out) {
+      std::size_t d = m > o ? m - o : o - m;
+      if (circular) d = std::min(d, n - d);
+      ok = ok && int(d) >= separation;
+    }
+    if (ok) out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace
+
+CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceSamples& samples,
+                                     const ScanDistanceField& field, const std::vector<Eigen::Vector3d>& stations,
+                                     const Eigen::Isometry3d& T_world_base_rough,
+                                     const std::optional<Eigen::VectorXd>& q_guess, const CoarseSearchParams& prm) {
+  if (samples.links.size() != robot.links.size())
+    throw InternalError("coarseChainSearch: samples do not belong to this robot");
+  if (q_guess && q_guess->size() != robot.dof()) throw InternalError("coarseChainSearch: guess size != dof");
+  if (!(prm.base_xy_step_m > 0) || !(prm.base_yaw_step_deg > 0) || !(prm.joint_step_deg > 0) ||
+      !(prm.joint_step_m > 0) || !(prm.truncation_m > 0) || prm.beam_width < 1 || prm.minima_per_joint < 1)
+    throw InternalError("coarseChainSearch: steps, truncation, beam and minima must be positive");
+  const fit::ChainGroups groups = fit::chainGroups(robot);
+  const Scorer score{samples, field, stations, prm.truncation_m};
+  CoarseSearchResult result;
+
+  Eigen::VectorXd q0 = q_guess ? *q_guess : Eigen::VectorXd::Zero(robot.dof());
+  fit::clampToLimits(robot, q0);
+  std::vector<Beam> beams;
+  for (const BasePose& b : searchBase(robot, score, groups.groups[0], T_world_base_rough, q0, prm, result.evaluations))
+    beams.push_back({basePose(T_world_base_rough, b.p), q0, {b.score}, b.score, b.score});
+
+  for (int qi = 0; qi < robot.dof(); ++qi) {
+    const Joint& joint = robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi)])];
+    const std::vector<int>& links = groups.groups[std::size_t(1 + qi)];
+    bool circular = false;
+    const std::vector<double> sweep =
+        jointSweep(joint, q_guess ? std::optional<double>((*q_guess)[qi]) : std::nullopt, prm, circular);
+    const double step = joint.type == JointType::kPrismatic ? prm.joint_step_m : prm.joint_step_deg * kDeg;
+    const double separation = joint.type == JointType::kPrismatic ? 4.0 * prm.joint_step_m : prm.minima_separation_deg * kDeg;
+    // Lookahead (beyond the paper's strictly sequential order): each angle of this joint is scored
+    // with its own links plus the best placement of the next joint's links over a coarser sweep, so a
+    // link that is round about its axis (a forearm roll) is decided by what it carries.
+    const bool lookahead = qi + 1 < robot.dof() && prm.lookahead_step_deg > 0.0;
+    std::vector<double> inner;
+    if (lookahead) {
+      CoarseSearchParams lp = prm;
+      lp.joint_step_deg = prm.lookahead_step_deg;
+      lp.joint_step_m = prm.joint_step_m * prm.lookahead_step_deg / prm.joint_step_deg;
+      bool inner_circular = false;
+      inner = jointSweep(robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi + 1)])],
+                         q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, inner_circular);
+    }
+    const std::vector<int>* next_links = lookahead ? &groups.groups[std::size_t(2 + qi)] : nullptr;
+    std::vector<Beam> next;
+    bool any_flat = false;
+    for (const Beam& beam : beams) {
+      std::vector<double> curve(sweep.size()), ahead(sweep.size(), 0.0);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sweep.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          Eigen::VectorXd q = beam.q;
+          q[qi] = sweep[i];
+          curve[i] = score(links, forwardKinematics(robot, beam.T_base, q));
+          if (!lookahead) continue;
+          double best = 1e300;
+          for (double v : inner) {
+            q[qi + 1] = v;
+            best = std::min(best, score(*next_links, forwardKinematics(robot, beam.T_base, q)));
+          }
+          ahead[i] = best;
+        }
+      });
+      result.evaluations += sweep.size() * (1 + inner.size());
+      std::vector<double> ranked(sweep.size());
+      for (std::size_t i = 0; i < sweep.size(); ++i) ranked[i] = curve[i] + ahead[i];
+      bool flat = false;
+      for (std::size_t i : pickAngles(ranked, circular, prm.minima_per_joint, int(std::lround(separation / step)),
+                                      prm.flat_score_range, flat)) {
+        Beam b = beam;
+        b.q[qi] = sweep[i];
+        fit::clampToLimits(robot, b.q);
+        b.scores.push_back(curve[i]);
+        b.total += curve[i];
+        b.rank = b.total + ahead[i];
+        next.push_back(std::move(b));
+      }
+      any_flat = any_flat || flat;
+    }
+    if (any_flat) result.flat_joints.push_back(qi);
+    std::stable_sort(next.begin(), next.end(), [](const Beam& a, const Beam& b) { return a.rank < b.rank; });
+    // A flat joint keeps all of its evenly spaced angles for the next joint to decide between.
+    const std::size_t keep = std::size_t(any_flat ? std::max(prm.beam_width, 24) : prm.beam_width);
+    if (next.size() > keep) next.resize(keep);
+    beams = std::move(next);
+  }
+  for (const Beam& b : beams) result.candidates.push_back({b.T_base, b.q, b.total, b.scores});
+  return result;
+}
+
+}  // namespace twin

@@ -1,0 +1,73 @@
+// The coarse stage of the articulated fit: Kawasaki's sequential order (harness-reconstruction-
+// from-tls, Sec. 3: the base link first, then link by link toward the flange, each turning about the
+// axis of the joint it hangs on), made global. The base pose is searched over a box around the rough
+// pose, each joint over its whole range (it is one dimension, so a 1.5 degree sweep is cheap), and a
+// small beam of the best partial chains is kept so that a link that looks alike at two angles does
+// not commit the rest of the chain to the wrong one.
+//
+// Score of a link group at a pose: mean over its samples that face some scanner station of
+// rho(d) = min(d, tau)^2 / tau^2, d from the scan's distance field (truncated quadratic: a sample
+// with no scan near it costs the same however far the scan is, so occluded surface cannot drag the
+// search). Lower is better, 0 is a perfect match.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "reconstruction/link_surface_samples.h"
+#include "reconstruction/scan_distance_field.h"
+#include "twin/core/robot_model.h"
+
+namespace twin {
+
+struct CoarseSearchParams {
+  // Base search box around the rough pose, in the rough base frame (xy plane, z, yaw about z).
+  double base_xy_range_m = 0.35;
+  double base_z_range_m = 0.30;
+  double base_yaw_range_deg = 35.0;
+  double base_xy_step_m = 0.04;  // first grid; refined by hill climbing down to a quarter of it
+  double base_yaw_step_deg = 4.0;
+  int base_candidates = 3;        // distinct base poses handed to the joint search
+  double joint_step_deg = 2.0;    // sweep step of every revolute joint (prismatic: joint_step_m)
+  double joint_step_m = 0.005;
+  // Each joint angle is ranked with the best placement of the next joint's links over a sweep at
+  // this step (0: no lookahead, the paper's strictly sequential order).
+  double lookahead_step_deg = 6.0;
+  double guess_window_deg = 15.0;  // with a joint guess: search guess +- this only
+  double guess_window_m = 0.05;
+  int minima_per_joint = 3;          // local minima of a joint's score curve kept per beam state
+  double minima_separation_deg = 8.0;
+  int beam_width = 6;                // partial chains kept after each joint
+  double truncation_m = 0.05;        // tau
+  // A score curve whose range is below this is flat (a link symmetric about its axis): the beam
+  // then keeps evenly spaced angles instead of noise minima, and the joint is reported ambiguous.
+  double flat_score_range = 0.01;
+};
+
+struct CoarseCandidate {
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd q;
+  double score = 0.0;               // sum of the group scores (base + every joint's group)
+  std::vector<double> group_scores;  // [base, joint 0, joint 1, ...]
+};
+
+struct CoarseSearchResult {
+  std::vector<CoarseCandidate> candidates;  // best first
+  std::vector<int> flat_joints;             // q indices whose score curve was flat
+  std::size_t evaluations = 0;              // link-group poses scored
+};
+
+// `stations`: scanner positions (world); empty = every sample counts as visible. `q_guess`: a
+// start within the limits (validated by the caller) or nullopt for a search over whole ranges.
+// Throws InternalError on inconsistent sizes or non-positive steps.
+CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceSamples& samples,
+                                     const ScanDistanceField& field,
+                                     const std::vector<Eigen::Vector3d>& stations,
+                                     const Eigen::Isometry3d& T_world_base_rough,
+                                     const std::optional<Eigen::VectorXd>& q_guess,
+                                     const CoarseSearchParams& params = {});
+
+}  // namespace twin

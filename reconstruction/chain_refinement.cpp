@@ -1,0 +1,251 @@
+#include "reconstruction/chain_refinement.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "reconstruction/internal/chain_model.h"
+#include "reconstruction/link_surface_distance.h"
+#include "twin/core/error.h"
+
+namespace twin {
+namespace {
+
+constexpr std::size_t kBlock = 2048;  // fixed blocks, summed in order: same sums with any thread count
+
+struct LinkSurface {
+  std::unique_ptr<TriangleDistanceTree> tree;  // link frame
+  std::vector<Eigen::Vector3d> normals;        // per triangle, link frame (zero if degenerate)
+};
+
+// Normal equations of one block of correspondences.
+struct Partial {
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  Eigen::VectorXd motion;  // sum w |dx/dq_j|^2 (observability denominator)
+  double cost = 0.0, weight = 0.0, wr2 = 0.0;
+  std::vector<double> link_r2;
+  std::vector<std::size_t> link_n;
+  explicit Partial(int n, std::size_t links)
+      : H(Eigen::MatrixXd::Zero(n, n)), g(Eigen::VectorXd::Zero(n)), motion(Eigen::VectorXd::Zero(n - 6)),
+        link_r2(links, 0.0), link_n(links, 0) {}
+  void add(const Partial& o) {
+    H += o.H;
+    g += o.g;
+    motion += o.motion;
+    cost += o.cost;
+    weight += o.weight;
+    wr2 += o.wr2;
+    for (std::size_t l = 0; l < link_r2.size(); ++l) {
+      link_r2[l] += o.link_r2[l];
+      link_n[l] += o.link_n[l];
+    }
+  }
+};
+
+bool facesAny(const Eigen::Vector3d& n, const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& stations) {
+  if (stations.empty()) return true;
+  for (const Eigen::Vector3d& s : stations)
+    if (n.dot(s - x) > 0.0) return true;
+  return false;
+}
+
+}  // namespace
+
+struct ChainRefinement::Impl {
+  const RobotModel& robot;
+  const LinkSurfaceSamples& samples;
+  const FitScan& scan;
+  std::unique_ptr<PointKdTree> scan_tree;
+  std::vector<LinkSurface> surfaces;
+
+  Impl(const RobotModel& r, const LinkSurfaceSamples& s, const FitScan& sc) : robot(r), samples(s), scan(sc) {
+    scan_tree = std::make_unique<PointKdTree>(scan.points);
+    surfaces.resize(robot.links.size());
+    for (std::size_t l = 0; l < robot.links.size(); ++l) {
+      const Mesh& mesh = linkSurfaceMesh(robot.links[l]);
+      if (mesh.triangles.empty()) continue;
+      for (const Eigen::Vector3i& t : mesh.triangles) {
+        const Eigen::Vector3d n = (mesh.vertices[std::size_t(t[1])] - mesh.vertices[std::size_t(t[0])])
+                                      .cross(mesh.vertices[std::size_t(t[2])] - mesh.vertices[std::size_t(t[0])]);
+        const double len = n.norm();
+        surfaces[l].normals.push_back(len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero());
+      }
+      surfaces[l].tree = std::make_unique<TriangleDistanceTree>(
+          mesh.vertices, mesh.triangles, std::vector<std::int32_t>(mesh.triangles.size(), std::int32_t(l)));
+    }
+  }
+
+  // One linearization at the current state, trim d_max and kernel scale k.
+  Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active, double d_max, double k,
+                    double m2s_weight) const {
+    const int n = 6 + robot.dof();
+    const std::size_t nl = robot.links.size();
+    std::vector<int> active_links;
+    for (std::size_t l = 0; l < nl; ++l)
+      if (active[l] && surfaces[l].tree) active_links.push_back(int(l));
+    std::vector<Eigen::Isometry3d> T_link_world(nl);
+    for (std::size_t l = 0; l < nl; ++l) T_link_world[l] = chain.T_world_links[l].inverse();
+    const double k2 = k * k;
+
+    // Work items: scan points first, then the samples of the active links.
+    std::vector<std::pair<int, std::size_t>> sample_items;
+    for (int l : active_links)
+      for (std::size_t i = 0; i < samples.links[std::size_t(l)].size(); ++i) sample_items.emplace_back(l, i);
+    const std::size_t n_scan = scan.points.size();
+    const std::size_t total = n_scan + sample_items.size();
+    const std::size_t blocks = (total + kBlock - 1) / kBlock;
+    std::vector<Partial> parts(blocks, Partial(n, nl));
+
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), [&](const tbb::blocked_range<std::size_t>& br) {
+      Eigen::RowVectorXd row(n);
+      for (std::size_t b = br.begin(); b != br.end(); ++b) {
+        Partial& P = parts[b];
+        for (std::size_t item = b * kBlock; item < std::min(total, (b + 1) * kBlock); ++item) {
+          int link = -1;
+          double r = 0.0, scale = 1.0;
+          Eigen::Vector3d x, nw;
+          row.setZero();
+          if (item < n_scan) {
+            const Eigen::Vector3d& p = scan.points[item];
+            SurfaceNearest best;
+            best.distance = d_max;
+            for (int l : active_links) {
+              const SurfaceNearest s = surfaces[std::size_t(l)].tree->nearest(T_link_world[std::size_t(l)] * p, best.distance);
+              if (s.triangle >= 0 && s.distance <= best.distance) best = s;
+            }
+            if (best.triangle < 0) continue;
+            link = best.tag;
+            const Eigen::Isometry3d& T = chain.T_world_links[std::size_t(link)];
+            nw = T.linear() * surfaces[std::size_t(link)].normals[std::size_t(best.triangle)];
+            if (nw.isZero()) continue;
+            const std::int32_t st = scan.station[item];
+            if (st >= 0 && nw.dot(scan.stations[std::size_t(st)] - p) <= 0.0) continue;  // back face
+            x = T * best.point;
+            r = nw.dot(p - x);
+            fit::addNormalRow(chain, link, x, nw, row);
+            row = -row;
+          } else {
+            const auto [l, i] = sample_items[item - n_scan];
+            const LinkSamples& ls = samples.links[std::size_t(l)];
+            const Eigen::Isometry3d& T = chain.T_world_links[std::size_t(l)];
+            x = T * ls.points[i];
+            nw = T.linear() * ls.normals[i];
+            if (!facesAny(nw, x, scan.stations)) continue;
+            const PointNearest pn = scan_tree->nearest(x, d_max);
+            if (pn.index < 0) continue;
+            link = l;
+            r = nw.dot(x - scan.points[std::size_t(pn.index)]);
+            fit::addNormalRow(chain, link, x, nw, row);
+            scale = m2s_weight;
+          }
+          const double w = scale * (k2 / (k2 + r * r)) * (k2 / (k2 + r * r));
+          P.H.selfadjointView<Eigen::Lower>().rankUpdate(row.transpose(), w);
+          P.g += w * r * row.transpose();
+          P.cost += scale * (r * r * k2 / (k2 + r * r));  // Geman-McClure rho
+          P.weight += w;
+          P.wr2 += w * r * r;
+          fit::addMotionNorms(chain, link, x, w, P.motion);
+          if (item < n_scan) {
+            P.link_r2[std::size_t(link)] += r * r;
+            ++P.link_n[std::size_t(link)];
+          }
+        }
+      }
+    });
+    Partial sum(n, nl);
+    for (const Partial& p : parts) sum.add(p);
+    const Eigen::MatrixXd full = sum.H.selfadjointView<Eigen::Lower>();
+    sum.H = full;
+    return sum;
+  }
+};
+
+ChainRefinement::ChainRefinement(const RobotModel& robot, const LinkSurfaceSamples& samples, const FitScan& scan)
+    : impl_(std::make_unique<Impl>(robot, samples, scan)) {
+  if (samples.links.size() != robot.links.size()) throw InternalError("ChainRefinement: samples of another robot");
+  if (scan.station.size() != scan.points.size()) throw InternalError("ChainRefinement: one station per point");
+}
+
+ChainRefinement::~ChainRefinement() = default;
+
+RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q0,
+                                         const std::vector<std::uint8_t>& free, const std::vector<std::uint8_t>& active,
+                                         const RefinementParams& prm) const {
+  const RobotModel& robot = impl_->robot;
+  const int n = 6 + robot.dof();
+  if (q0.size() != robot.dof() || int(free.size()) != n || active.size() != robot.links.size())
+    throw InternalError("ChainRefinement::refine: sizes do not match the robot");
+  if (prm.max_distance_schedule_m.empty() || prm.max_iterations_per_level < 1)
+    throw InternalError("ChainRefinement::refine: empty schedule");
+  std::vector<int> cols;
+  for (int c = 0; c < n; ++c)
+    if (free[std::size_t(c)]) cols.push_back(c);
+
+  RefinementResult out;
+  out.T_world_base = T_world_base;
+  out.q = q0;
+  out.converged = true;
+  Partial last(n, robot.links.size());
+  for (double d_max : prm.max_distance_schedule_m) {
+    const double k = std::max(prm.kernel_scale_min_m, prm.kernel_scale_fraction * d_max);
+    bool level_converged = false;
+    for (int it = 0; it < prm.max_iterations_per_level; ++it) {
+      const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
+      last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight);
+      ++out.iterations;
+      if (cols.empty() || last.weight <= 0.0) {
+        level_converged = true;
+        break;
+      }
+      Eigen::MatrixXd H(cols.size(), cols.size());
+      Eigen::VectorXd g(cols.size());
+      for (std::size_t a = 0; a < cols.size(); ++a) {
+        g[Eigen::Index(a)] = last.g[cols[a]];
+        for (std::size_t b = 0; b < cols.size(); ++b) H(Eigen::Index(a), Eigen::Index(b)) = last.H(cols[a], cols[b]);
+      }
+      const Eigen::VectorXd diag = H.diagonal().cwiseMax(1e-12 * std::max(1.0, H.diagonal().maxCoeff()));
+      H.diagonal() += prm.damping * diag;
+      const Eigen::VectorXd step = H.ldlt().solve(-g);
+      if (!step.allFinite()) break;
+      Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+      for (std::size_t a = 0; a < cols.size(); ++a) {
+        if (cols[a] < 6)
+          twist[cols[a]] = step[Eigen::Index(a)];
+        else
+          out.q[cols[a] - 6] += step[Eigen::Index(a)];
+      }
+      out.T_world_base = fit::applyBaseTwist(out.T_world_base, twist);
+      fit::clampToLimits(robot, out.q);
+      if (step.cwiseAbs().maxCoeff() < prm.step_tolerance) {
+        level_converged = true;
+        break;
+      }
+    }
+    out.converged = out.converged && level_converged;
+  }
+  out.cost = last.weight > 0.0 ? last.cost / last.weight : 0.0;
+  out.links.resize(robot.links.size());
+  for (std::size_t l = 0; l < robot.links.size(); ++l) {
+    out.links[l].inliers = last.link_n[l];
+    out.links[l].rms_m = last.link_n[l] ? std::sqrt(last.link_r2[l] / double(last.link_n[l])) : 0.0;
+  }
+  out.joint_observability = Eigen::VectorXd::Zero(robot.dof());
+  out.joint_std_rad = Eigen::VectorXd::Constant(robot.dof(), std::numeric_limits<double>::infinity());
+  for (int j = 0; j < robot.dof(); ++j)
+    if (last.motion[j] > 0.0) out.joint_observability[j] = last.H(6 + j, 6 + j) / last.motion[j];
+  if (!cols.empty() && last.weight > 0.0) {
+    Eigen::MatrixXd H(cols.size(), cols.size());
+    for (std::size_t a = 0; a < cols.size(); ++a)
+      for (std::size_t b = 0; b < cols.size(); ++b) H(Eigen::Index(a), Eigen::Index(b)) = last.H(cols[a], cols[b]);
+    const double sigma2 = last.wr2 / last.weight;
+    const Eigen::MatrixXd cov = sigma2 * H.completeOrthogonalDecomposition().pseudoInverse();
+    for (std::size_t a = 0; a < cols.size(); ++a)
+      if (cols[a] >= 6) out.joint_std_rad[cols[a] - 6] = std::sqrt(std::max(0.0, cov(Eigen::Index(a), Eigen::Index(a))));
+  }
+  return out;
+}
+
+}  // namespace twin

@@ -1,0 +1,85 @@
+// The fine stage of the articulated fit: Gauss-Newton (Levenberg-damped) over the base twist and
+// the joint angles together, with analytic Jacobians of the posed chain (internal/chain_model.h),
+// re-associating correspondences every iteration (ICP) under a shrinking distance trim.
+//
+// Two point-to-plane terms, both with the model's surface normal n:
+//  - scan-to-model: each scan point p and its closest point c on the posed link triangles,
+//    r = n . (p - c). Kept only when the triangle faces the station that measured p (a scanner sees
+//    only the front of a link, so a match on a back face is a wrong match);
+//  - model-to-scan: each link sample x that faces some station and its nearest scan point p,
+//    r = n . (x - p), weighted lower: it keeps a link from sliding off its data where few scan points
+//    choose it, while the unseen back never enters.
+// Both under a Geman-McClure kernel, w = (k^2 / (k^2 + r^2))^2 (iteratively reweighted), so harness,
+// clamp and environment points lying near a link have almost no pull. The same routine runs the
+// sequential stages of Kawasaki's method (only the base, or only one joint free, only its links
+// active) and the final joint refinement (all free, all links).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "reconstruction/link_surface_samples.h"
+#include "reconstruction/point_kd_tree.h"
+#include "twin/core/robot_model.h"
+
+namespace twin {
+
+struct RefinementParams {
+  // Correspondence trim per level (m): coarse to fine. Each level runs until the step is below
+  // step_tolerance or max_iterations_per_level is reached.
+  std::vector<double> max_distance_schedule_m = {0.05, 0.025, 0.012, 0.008};
+  double kernel_scale_min_m = 0.002;  // Geman-McClure scale floor (about the range noise)
+  double kernel_scale_fraction = 0.33;  // scale = max(floor, fraction * trim)
+  int max_iterations_per_level = 20;
+  double step_tolerance = 1e-5;  // rad and m (0.0006 deg, 10 um): below scan noise
+  double model_to_scan_weight = 0.5;
+  double damping = 1e-4;  // Levenberg: H + damping * diag(H)
+};
+
+// The scan as the refinement sees it: thinned points near the robot, which station measured each.
+struct FitScan {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::int32_t> station;     // index into stations, -1 when unknown
+  std::vector<Eigen::Vector3d> stations;  // scanner positions (world)
+};
+
+struct LinkResidual {
+  double rms_m = 0.0;       // scan-to-model residual RMS of the link's inliers at the last level
+  std::size_t inliers = 0;  // scan points matched to the link at the last level
+};
+
+struct RefinementResult {
+  Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
+  Eigen::VectorXd q;
+  int iterations = 0;
+  bool converged = false;  // every level ended on a step below tolerance
+  double cost = 0.0;       // robust cost at the last iteration, per weighted correspondence
+  std::vector<LinkResidual> links;  // per robot link
+  // Observability of each joint (q order): the part of the points' motion that the point-to-plane
+  // residuals see, sum w (n . dx/dq)^2 / sum w |dx/dq|^2. Near zero: the links it moves look the same
+  // at every angle (a round flange on the last joint), so its angle is not measured.
+  Eigen::VectorXd joint_observability;
+  Eigen::VectorXd joint_std_rad;  // sqrt(sigma^2 (H^-1)_jj), the free-parameter covariance
+};
+
+class ChainRefinement {
+ public:
+  // Link surfaces (visual mesh, else collision) are indexed once, in the link frames.
+  ChainRefinement(const RobotModel& robot, const LinkSurfaceSamples& samples, const FitScan& scan);
+  ~ChainRefinement();
+
+  // free: 6 + dof flags (base twist, then q); active: one flag per link (links whose terms count).
+  RefinementResult refine(const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q,
+                          const std::vector<std::uint8_t>& free, const std::vector<std::uint8_t>& active,
+                          const RefinementParams& params) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace twin

@@ -1,0 +1,176 @@
+// `twin fit` end to end on cells from `twin synth` (the demo robot with its dress packs occluding
+// the links, 2 mm class noise), scored by `twin eval` against the virtual scanner's truth: the
+// issue's acceptance figures from rough base poses off by 0.3 m and 30 degrees of yaw without a
+// joint guess. Then bad input: no scan near the rough pose, a joint guess outside the limits, a
+// URDF whose mesh is missing (exit 2, one line naming the file and the place, no output).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "test_paths.h"
+
+namespace twin {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TwinRun {
+  int status = -1;
+  std::string err;
+};
+
+TwinRun runTwin(const std::string& args, const fs::path& dir) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = test::twinBinary().string() + " --quiet " + args + " > /dev/null 2> " + err.string();
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, test::readFileBytes(err)};
+}
+
+std::string replaceOnce(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The demo cell with another truth state, the given rough base, coarser stations (test time).
+fs::path writeCell(const fs::path& dir, const std::string& rough_base, const std::string& truth_joints) {
+  std::string yaml = test::readFileBytes(test::sourceDir() / "scenarios/demo/cell.yaml");
+  yaml = replaceOnce(yaml, "../../assets/robots/ht_r6/ht_r6.urdf",
+                     (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string());
+  yaml = replaceOnce(yaml, "base: {xyz: [0.12, -0.08, 0.0], rpy_deg: [0, 0, 9]}", rough_base);
+  yaml = replaceOnce(yaml, "joints_deg: {joint_a1: 20, joint_a2: -25, joint_a3: 20, joint_a4: 35, joint_a5: -40, joint_a6: 60}",
+                     truth_joints);
+  yaml = replaceOnce(yaml, "  - {name: weld_fixture, robot: r1, file: programs/weld_fixture.yaml}\n", "");
+  yaml = replaceOnce(yaml, "programs:\n", "");
+  for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.07", "step_deg: 0.16");
+  const fs::path cell = dir / "cell.yaml";
+  std::ofstream(cell) << yaml;
+  return cell;
+}
+
+struct Scores {
+  double median_deg = 1e9, max_deg = 1e9, base_mm = 1e9, base_deg = 1e9;
+  bool converged = false;
+};
+
+Scores fitAndEval(const fs::path& dir, const std::string& rough_base, const std::string& truth_joints) {
+  const fs::path cell = writeCell(dir, rough_base, truth_joints);
+  const TwinRun synth = runTwin("synth " + cell.string() + " --out " + (dir / "synth").string(), dir);
+  EXPECT_EQ(synth.status, 0) << synth.err;
+  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
+  EXPECT_EQ(fit.status, 0) << fit.err;
+  const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
+                               " --json " + (dir / "eval.json").string(), dir);
+  EXPECT_EQ(eval.status, 0) << eval.err;
+  Scores s;
+  if (!fs::exists(dir / "eval.json") || !fs::exists(dir / "run/fit.json")) return s;
+  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  s.median_deg = e.at("joint_error_deg").at("median").get<double>();
+  s.max_deg = e.at("joint_error_deg").at("max").get<double>();
+  s.base_mm = e.at("base_translation_error_mm").get<double>();
+  s.base_deg = e.at("base_rotation_error_deg").get<double>();
+  const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
+  s.converged = f.at("converged").get<bool>();
+  EXPECT_TRUE(fs::exists(dir / "run/candidates.ply"));
+  return s;
+}
+
+void expectAcceptance(const Scores& s) {
+  EXPECT_TRUE(s.converged);
+  EXPECT_LE(s.median_deg, 0.1);
+  EXPECT_LE(s.max_deg, 0.3);
+  EXPECT_LE(s.base_mm, 2.0);
+  EXPECT_LE(s.base_deg, 0.05);
+}
+
+TEST(FitCommand, DemoRobotFromRoughPoseOffByPointThreeMetresAndThirtyDegrees) {
+  const fs::path dir = test::scratchDir();
+  const Scores s = fitAndEval(dir, "base: {xyz: [0.25, -0.16, 0.05], rpy_deg: [0, 0, 30]}",
+                              "joints_deg: {joint_a1: 20, joint_a2: -25, joint_a3: 20, joint_a4: 35, joint_a5: -40, joint_a6: 60}");
+  expectAcceptance(s);
+}
+
+TEST(FitCommand, AnotherStateAndTheOppositeOffset) {
+  const fs::path dir = test::scratchDir();
+  const Scores s = fitAndEval(dir, "base: {xyz: [-0.2, 0.21, -0.04], rpy_deg: [0, 0, -29]}",
+                              "joints_deg: {joint_a1: -35, joint_a2: -10, joint_a3: 35, joint_a4: -60, joint_a5: 55, joint_a6: -120}");
+  expectAcceptance(s);
+}
+
+void expectBadInput(const TwinRun& r, const std::string& pattern, const fs::path& out) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(pattern))) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out / "fit.json"));
+  EXPECT_FALSE(fs::exists(out / "candidates.ply"));
+}
+
+// One small synthesized cell shared by the bad-input cases (synthesized once).
+const fs::path& smallCell() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / "twin_tests" / "FitCommandBadInput";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    std::string yaml = test::readFileBytes(writeCell(d, "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
+                                                     "joints_deg: {joint_a1: 0, joint_a2: -30, joint_a3: 30, joint_a4: 0, joint_a5: 20, joint_a6: 0}"));
+    for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.16", "step_deg: 0.5");
+    std::ofstream(d / "cell.yaml") << yaml;
+    const TwinRun r = runTwin("synth " + (d / "cell.yaml").string() + " --out " + (d / "synth").string(), d);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return d / "synth";
+  }();
+  return dir;
+}
+
+fs::path variant(const fs::path& dir, const std::string& from, const std::string& to) {
+  const std::string yaml = replaceOnce(test::readFileBytes(smallCell() / "cell.yaml"), from, to);
+  const fs::path cell = smallCell() / ("variant_" + dir.filename().string() + ".yaml");
+  std::ofstream(cell) << yaml;
+  return cell;
+}
+
+TEST(FitCommand, NoScanNearTheRoughPoseIsBadInputNamingTheRobotLine) {
+  const fs::path dir = test::scratchDir();
+  const fs::path cell = variant(dir, "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}", "base: {xyz: [40, 0, 0], rpy_deg: [0, 0, 0]}");
+  const TwinRun r = runTwin("fit " + cell.string() + " --out " + (dir / "run").string(), dir);
+  expectBadInput(r, "variant_.*\\.yaml.*line [0-9]+.*robots\\.r1\\.base.*0 scan points", dir / "run");
+}
+
+TEST(FitCommand, JointGuessOutsideItsLimitsIsBadInput) {
+  const fs::path dir = test::scratchDir();
+  const fs::path cell = variant(dir, "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
+                                "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}\n    joint_guess_deg: {joint_a2: 400}");
+  const TwinRun r = runTwin("fit " + cell.string() + " --out " + (dir / "run").string(), dir);
+  expectBadInput(r, "variant_.*\\.yaml.*line [0-9]+.*joint_a2", dir / "run");
+}
+
+TEST(FitCommand, UrdfWithAMissingMeshIsBadInput) {
+  const fs::path dir = test::scratchDir();
+  const fs::path robot_dir = dir / "robot";
+  fs::create_directories(robot_dir);
+  const fs::path src = test::sourceDir() / "assets/robots/ht_r6";
+  for (const auto& e : fs::recursive_directory_iterator(src)) {
+    const fs::path rel = fs::relative(e.path(), src);
+    if (e.is_directory()) fs::create_directories(robot_dir / rel);
+    else if (rel.filename() != "link_3.stl") fs::copy_file(e.path(), robot_dir / rel);
+  }
+  const fs::path cell = variant(dir, (src / "ht_r6.urdf").string(), (robot_dir / "ht_r6.urdf").string());
+  const TwinRun r = runTwin("fit " + cell.string() + " --out " + (dir / "run").string(), dir);
+  expectBadInput(r, "variant_.*\\.yaml.*line [0-9]+.*robots\\.r1\\.urdf.*link_3", dir / "run");
+}
+
+TEST(FitCommand, UnknownFitParameterIsBadInput) {
+  const fs::path dir = test::scratchDir();
+  const fs::path cell = variant(dir, "robots:\n", "stages:\n  fit: {beam_widht: 4}\nrobots:\n");
+  const TwinRun r = runTwin("fit " + cell.string() + " --out " + (dir / "run").string(), dir);
+  expectBadInput(r, "variant_.*\\.yaml.*line [0-9]+.*beam_widht", dir / "run");
+}
+
+}  // namespace
+}  // namespace twin

@@ -1,0 +1,128 @@
+// The building blocks of the articulated fit against independent oracles: the residual rows of the
+// posed chain against central differences through forwardKinematics, the distance field against
+// brute force over the occupied voxels, voxel thinning against a direct count, the k-d tree against
+// a linear scan.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "reconstruction/internal/chain_model.h"
+#include "reconstruction/point_kd_tree.h"
+#include "reconstruction/scan_distance_field.h"
+#include "reconstruction/voxel_subsample.h"
+#include "test_paths.h"
+#include "twin/core/kinematics.h"
+#include "twin/core/robot_loader.h"
+
+namespace twin {
+namespace {
+
+TEST(ChainModel, NormalRowsMatchFiniteDifferencesOfForwardKinematics) {
+  const RobotModel robot = loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf");
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const fit::ChainGroups groups = fit::chainGroups(robot);
+  ASSERT_EQ(groups.groups.size(), std::size_t(robot.dof()) + 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q(robot.dof());
+    for (int i = 0; i < robot.dof(); ++i) q[i] = 0.8 * u(rng);
+    const Eigen::Isometry3d T_base = Eigen::Translation3d(u(rng), u(rng), 0.1 * u(rng)) *
+                                     Eigen::AngleAxisd(u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized());
+    const fit::PosedChain chain = fit::poseChain(robot, T_base, q);
+    for (std::size_t link = 0; link < robot.links.size(); ++link) {
+      const Eigen::Vector3d p_link(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d n = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      const Eigen::Vector3d x = chain.T_world_links[link] * p_link;
+      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(6 + robot.dof());
+      fit::addNormalRow(chain, int(link), x, n, row);
+      const double h = 1e-6;
+      for (int c = 0; c < 6 + robot.dof(); ++c) {
+        Eigen::Isometry3d Tp = T_base, Tm = T_base;
+        Eigen::VectorXd qp = q, qm = q;
+        if (c < 6) {
+          Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+          d[c] = h;
+          Tp = fit::applyBaseTwist(T_base, d);
+          Tm = fit::applyBaseTwist(T_base, -d);
+        } else {
+          qp[c - 6] += h;
+          qm[c - 6] -= h;
+        }
+        const double fp = n.dot(forwardKinematics(robot, Tp, qp)[link] * p_link);
+        const double fm = n.dot(forwardKinematics(robot, Tm, qm)[link] * p_link);
+        EXPECT_NEAR(row[c], (fp - fm) / (2 * h), 1e-6) << "link " << link << " column " << c;
+      }
+      // The link's group is the nearest moving joint above it: moving any other joint's group
+      // alone never moves it.
+      const int g = groups.link_group[link];
+      for (int j = 0; j < robot.dof(); ++j)
+        if (g != 0 && j > g - 1) EXPECT_EQ(row[6 + j], 0.0) << "link " << link << " joint " << j;
+    }
+  }
+}
+
+TEST(ScanDistanceField, EqualsBruteForceAtVoxelCentres) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 60; ++i) pts.emplace_back(u(rng), u(rng), 0.5f * u(rng));
+  DistanceFieldParams p;
+  p.voxel_m = 0.05;
+  p.truncation_m = 0.3;
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.5));
+  const ScanDistanceField field(pts, box, p);
+  // Oracle: the occupied voxel centres, and the exact distance between centres.
+  std::vector<Eigen::Vector3d> occupied;
+  for (const auto& q : pts) occupied.push_back((q.cast<double>() / p.voxel_m).array().round().matrix() * p.voxel_m);
+  const Eigen::Vector3i d = field.dims();
+  for (int z = 0; z < d.z(); ++z)
+    for (int y = 0; y < d.y(); ++y)
+      for (int x = 0; x < d.x(); ++x) {
+        const Eigen::Vector3d c = Eigen::Vector3d(x, y, z) * p.voxel_m;
+        double best = 1e9;
+        for (const auto& o : occupied) best = std::min(best, (o - c).norm());
+        ASSERT_NEAR(field.distance(c), std::min(best, p.truncation_m), 1e-5) << x << " " << y << " " << z;
+      }
+  EXPECT_DOUBLE_EQ(field.distance(Eigen::Vector3d(5, 5, 5)), p.truncation_m);
+}
+
+TEST(VoxelSubsample, KeepsTheLowestIndexOfEveryOccupiedVoxel) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 5000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  pts.emplace_back(NAN, 0.f, 0.f);
+  const std::vector<std::size_t> kept = voxelSubsample(pts, 0.1);
+  std::set<std::tuple<long, long, long>> seen;
+  std::vector<std::size_t> expected;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].allFinite()) continue;
+    const auto key = std::make_tuple(long(std::floor(pts[i].x() / 0.1)), long(std::floor(pts[i].y() / 0.1)),
+                                     long(std::floor(pts[i].z() / 0.1)));
+    if (seen.insert(key).second) expected.push_back(i);
+  }
+  EXPECT_EQ(kept, expected);
+}
+
+TEST(PointKdTree, NearestEqualsLinearScan) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  const PointKdTree tree(pts);
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3d q(1.3 * u(rng), 1.3 * u(rng), 1.3 * u(rng));
+    double best = 1e9;
+    for (const auto& p : pts) best = std::min(best, (p - q).norm());
+    const PointNearest n = tree.nearest(q);
+    ASSERT_GE(n.index, 0);
+    EXPECT_NEAR(n.distance, best, 1e-12);
+    const PointNearest limited = tree.nearest(q, 0.5 * best);
+    EXPECT_EQ(limited.index, -1);
+  }
+}
+
+}  // namespace
+}  // namespace twin
