@@ -26,3 +26,10 @@ find_package(CGAL REQUIRED)
 twin_add_bench(ray_cast_bench ray_cast_bench.cpp LIBS twin_sim twin_core CGAL::CGAL TBB::tbb)
 target_include_directories(ray_cast_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ray_cast_bench PRIVATE TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The articulated fit against PCL GICP run link by link (Kawasaki's order) on synthesized cells.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search registration)
+twin_add_bench(articulated_fit_bench articulated_fit_bench.cpp LIBS twin_reconstruction twin_core ${PCL_LIBRARIES}
+  nlohmann_json::nlohmann_json)
+target_include_directories(articulated_fit_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(articulated_fit_bench PRIVATE ${PCL_DEFINITIONS})

@@ -43,17 +43,22 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
       has_mesh = has_mesh || !linkSurfaceMesh(robot.links[std::size_t(l)]).triangles.empty();
     }
     if (!has_mesh) continue;
-    std::vector<std::uint8_t> free(std::size_t(n), 0);
-    if (g == 0)
-      std::fill(free.begin(), free.begin() + 6, 1);
-    else
-      free[5 + g] = 1;
-    const RefinementResult r = refinement.refine(T, q, free, active, sequential);
+    Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(n, g == 0 ? 4 : 1);
+    if (g == 0) {
+      // The base stage moves the base as the coarse search did: translation and a turn about its
+      // own axis. Tilt is left to the joint refinement, where the whole arm holds it; a small or
+      // round base alone would tilt on noise.
+      basis.block<3, 3>(0, 0).setIdentity();
+      basis.block<3, 1>(3, 3) = T.linear().col(2);
+    } else {
+      basis(5 + Eigen::Index(g), 0) = 1.0;
+    }
+    const RefinementResult r = refinement.refine(T, q, basis, active, sequential);
     T = r.T_world_base;
     q = r.q;
     iterations += r.iterations;
   }
-  RefinementResult all = refinement.refine(T, q, std::vector<std::uint8_t>(std::size_t(n), 1),
+  RefinementResult all = refinement.refine(T, q, Eigen::MatrixXd::Identity(n, n),
                                            std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
   all.iterations += iterations;
   return all;
@@ -153,11 +158,15 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   const ChainRefinement refinement(robot, fine_samples, fs);
   const fit::ChainGroups groups = fit::chainGroups(robot);
   std::optional<RefinementResult> best;
+  std::size_t best_candidate = 0;
   const std::size_t tries = std::min<std::size_t>(coarse.candidates.size(), std::size_t(std::max(1, prm.refined_candidates)));
   for (std::size_t c = 0; c < tries; ++c) {
     RefinementResult r = refineCandidate(robot, refinement, groups, coarse.candidates[c], prm);
     out.iterations += r.iterations;
-    if (!best || r.cost < best->cost) best = std::move(r);
+    if (!best || r.cost < best->cost) {
+      best = std::move(r);
+      best_candidate = c;
+    }
   }
   if (!best) {
     out.status = ArticulatedFitResult::Status::kNotConverged;
@@ -178,8 +187,11 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     out.links[l].inliers = best->links[l].inliers;
     inliers += best->links[l].inliers;
   }
-  for (int j = 0; j < robot.dof(); ++j)
-    if (!(out.joint_observability[j] >= prm.min_joint_observability)) out.unobservable_joints.push_back(j);
+  out.joint_margins = coarse.candidates[best_candidate].joint_margins;
+  for (int j = 0; j < robot.dof(); ++j) {
+    const bool ambiguous = std::size_t(j) < out.joint_margins.size() && out.joint_margins[std::size_t(j)] < prm.min_joint_margin;
+    if (!(out.joint_observability[j] >= prm.min_joint_observability) || ambiguous) out.unobservable_joints.push_back(j);
+  }
   if (!best->converged) {
     out.status = ArticulatedFitResult::Status::kNotConverged;
     out.message = "the refinement did not settle within " +

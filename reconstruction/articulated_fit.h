@@ -42,6 +42,9 @@ struct ArticulatedFitParams {
   int refined_candidates = 2;             // coarse candidates carried through refinement
   // A joint with observability below this is reported unobservable (its angle not measured).
   double min_joint_observability = 0.002;
+  // ... and so is a joint whose coarse score margin (chain_coarse_search.h) is below this: two
+  // angles fit the scan alike, so the one reported would be a guess.
+  double min_joint_margin = 0.004;
   // Converged also needs this many scan points matched to the robot at the end.
   std::size_t min_inliers = 200;
   std::uint64_t seed = 1;
@@ -64,6 +67,7 @@ struct ArticulatedFitResult {
   Eigen::VectorXd joint_observability;     // q order (chain_refinement.h)
   Eigen::VectorXd joint_std_rad;
   std::vector<int> flat_joints;            // q indices whose coarse score curve was flat
+  std::vector<double> joint_margins;       // q order, of the coarse candidate that won
   int iterations = 0;                      // refinement iterations, all stages
   std::size_t scan_points_near = 0;        // scan points within reach of the rough pose
   std::size_t scan_points_used = 0;        // after thinning

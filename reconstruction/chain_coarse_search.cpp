@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <numeric>
 
@@ -66,15 +67,13 @@ Eigen::Isometry3d basePose(const Eigen::Isometry3d& T_rough, const Eigen::Vector
   return T_rough * D;
 }
 
+using PoseScore = std::function<double(const Eigen::Isometry3d&)>;
+
 // Scores of many base poses, in parallel, each into its own slot (same result with any threads).
-void scoreBases(std::vector<BasePose>& poses, const RobotModel& robot, const Scorer& score,
-                const std::vector<int>& base_links, const Eigen::Isometry3d& T_rough,
-                const Eigen::VectorXd& q0) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 64),
+void scoreBases(std::vector<BasePose>& poses, const PoseScore& score, const Eigen::Isometry3d& T_rough) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, poses.size(), 16),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i)
-                        poses[i].score =
-                            score(base_links, forwardKinematics(robot, basePose(T_rough, poses[i].p), q0));
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) poses[i].score = score(basePose(T_rough, poses[i].p));
                     });
 }
 
@@ -96,9 +95,12 @@ std::vector<BasePose> distinctBest(std::vector<BasePose> poses, std::size_t coun
   return out;
 }
 
-std::vector<BasePose> searchBase(const RobotModel& robot, const Scorer& score, const std::vector<int>& base_links,
-                                 const Eigen::Isometry3d& T_rough, const Eigen::VectorXd& q0,
-                                 const CoarseSearchParams& prm, std::size_t& evaluations) {
+// The grid is scored on the base links alone; its best distinct poses are then ranked, and refined
+// by hill climbing, with the first joint's links at their best angle added (a round base on a round
+// pedestal is told apart by the shoulder it carries).
+std::vector<BasePose> searchBase(const PoseScore& base_only, const PoseScore& with_first, std::size_t first_cost,
+                                 const Eigen::Isometry3d& T_rough, const CoarseSearchParams& prm,
+                                 std::size_t& evaluations) {
   const double step = prm.base_xy_step_m, ystep = prm.base_yaw_step_deg * kDeg;
   const int nxy = int(std::floor(prm.base_xy_range_m / step + 1e-9));
   const int nz = int(std::floor(prm.base_z_range_m / step + 1e-9));
@@ -112,9 +114,28 @@ std::vector<BasePose> searchBase(const RobotModel& robot, const Scorer& score, c
           b.p = Eigen::Vector4d(lx * step, ly * step, iz * step, iy * ystep);
           grid.push_back(b);
         }
-  scoreBases(grid, robot, score, base_links, T_rough, q0);
+  scoreBases(grid, base_only, T_rough);
   evaluations += grid.size();
-  std::vector<BasePose> seeds = distinctBest(grid, 8, 2.0 * step, 2.0 * ystep);
+  std::vector<BasePose> seeds = distinctBest(grid, 20, 2.0 * step, 2.0 * ystep);
+  // A base that says little on its own (a flat disc on a table) gets seeds from a translation grid
+  // at the rough yaw scored with the first joint's links too (their best angle absorbs the yaw).
+  if (first_cost > 1) {
+    std::vector<BasePose> shifts;
+    for (int iz = -nz; iz <= nz; ++iz)
+      for (int ly = -nxy; ly <= nxy; ++ly)
+        for (int lx = -nxy; lx <= nxy; ++lx) {
+          BasePose b;
+          b.p = Eigen::Vector4d(lx * step, ly * step, iz * step, 0.0);
+          shifts.push_back(b);
+        }
+    scoreBases(shifts, with_first, T_rough);
+    evaluations += shifts.size() * first_cost;
+    std::vector<BasePose> more = distinctBest(shifts, 20, 2.0 * step, 2.0 * ystep);
+    scoreBases(seeds, with_first, T_rough);
+    evaluations += seeds.size() * first_cost;
+    seeds.insert(seeds.end(), more.begin(), more.end());
+  }
+  seeds = distinctBest(seeds, 8, 2.0 * step, 2.0 * ystep);
   // Hill climbing on the 80 neighbours at half, then a quarter of the grid step.
   for (BasePose& s : seeds) {
     for (double f : {0.5, 0.25}) {
@@ -130,8 +151,8 @@ std::vector<BasePose> searchBase(const RobotModel& robot, const Scorer& score, c
           b.p = s.p + d;
           around.push_back(b);
         }
-        scoreBases(around, robot, score, base_links, T_rough, q0);
-        evaluations += around.size();
+        scoreBases(around, with_first, T_rough);
+        evaluations += around.size() * first_cost;
         const auto best = std::min_element(around.begin(), around.end(),
                                            [](const BasePose& a, const BasePose& b) { return a.score < b.score; });
         if (!(best->score < s.score)) break;
@@ -148,6 +169,7 @@ struct Beam {
   std::vector<double> scores;
   double total = 0.0;  // sum of the scored groups
   double rank = 0.0;   // total plus the lookahead of the next joint
+  std::vector<double> margins;  // per searched joint: second-best minimum minus best (ranked score)
 };
 
 // Candidate values of joint qi: the whole range (or a window around the guess) at the sweep step.
@@ -234,8 +256,30 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
   Eigen::VectorXd q0 = q_guess ? *q_guess : Eigen::VectorXd::Zero(robot.dof());
   fit::clampToLimits(robot, q0);
   std::vector<Beam> beams;
-  for (const BasePose& b : searchBase(robot, score, groups.groups[0], T_world_base_rough, q0, prm, result.evaluations))
-    beams.push_back({basePose(T_world_base_rough, b.p), q0, {b.score}, b.score, b.score});
+  const PoseScore base_only = [&](const Eigen::Isometry3d& T) {
+    return score(groups.groups[0], forwardKinematics(robot, T, q0));
+  };
+  std::vector<double> first_sweep;
+  if (robot.dof() > 0 && prm.lookahead_step_deg > 0.0) {
+    CoarseSearchParams lp = prm;
+    lp.joint_step_deg = prm.lookahead_step_deg;
+    lp.joint_step_m = prm.joint_step_m * prm.lookahead_step_deg / prm.joint_step_deg;
+    bool circular = false;
+    first_sweep = jointSweep(robot.joints[std::size_t(robot.actuated_joints[0])],
+                             q_guess ? std::optional<double>((*q_guess)[0]) : std::nullopt, lp, circular);
+  }
+  const PoseScore with_first = [&](const Eigen::Isometry3d& T) {
+    double best = first_sweep.empty() ? 0.0 : 1e300;
+    Eigen::VectorXd q = q0;
+    for (double v : first_sweep) {
+      q[0] = v;
+      best = std::min(best, score(groups.groups[1], forwardKinematics(robot, T, q)));
+    }
+    return base_only(T) + best;
+  };
+  for (const BasePose& b : searchBase(base_only, with_first, 1 + first_sweep.size(), T_world_base_rough, prm,
+                                      result.evaluations))
+    beams.push_back({basePose(T_world_base_rough, b.p), q0, {b.score}, b.score, b.score, {}});
 
   for (int qi = 0; qi < robot.dof(); ++qi) {
     const Joint& joint = robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi)])];
@@ -281,9 +325,15 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
       std::vector<double> ranked(sweep.size());
       for (std::size_t i = 0; i < sweep.size(); ++i) ranked[i] = curve[i] + ahead[i];
       bool flat = false;
-      for (std::size_t i : pickAngles(ranked, circular, prm.minima_per_joint, int(std::lround(separation / step)),
-                                      prm.flat_score_range, flat)) {
+      const std::vector<std::size_t> picks = pickAngles(ranked, circular, std::max(2, prm.minima_per_joint),
+                                                        int(std::lround(separation / step)), prm.flat_score_range, flat);
+      double margin = 1.0;
+      if (flat) margin = 0.0;
+      else if (picks.size() >= 2) margin = ranked[picks[1]] - ranked[picks[0]];
+      for (std::size_t k = 0; k < picks.size() && (flat || int(k) < prm.minima_per_joint); ++k) {
+        const std::size_t i = picks[k];
         Beam b = beam;
+        b.margins.push_back(margin);
         b.q[qi] = sweep[i];
         fit::clampToLimits(robot, b.q);
         b.scores.push_back(curve[i]);
@@ -300,7 +350,7 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
     if (next.size() > keep) next.resize(keep);
     beams = std::move(next);
   }
-  for (const Beam& b : beams) result.candidates.push_back({b.T_base, b.q, b.total, b.scores});
+  for (const Beam& b : beams) result.candidates.push_back({b.T_base, b.q, b.total, b.scores, b.margins});
   return result;
 }
 

@@ -52,6 +52,10 @@ struct CoarseCandidate {
   Eigen::VectorXd q;
   double score = 0.0;               // sum of the group scores (base + every joint's group)
   std::vector<double> group_scores;  // [base, joint 0, joint 1, ...]
+  // Per joint: how much worse the second-best distinct angle (at least minima_separation away)
+  // scored than the chosen one. Near 0: the links look alike at two angles (a flange with a bolt
+  // circle, a wrist flip), so the scan cannot tell which.
+  std::vector<double> joint_margins;
 };
 
 struct CoarseSearchResult {

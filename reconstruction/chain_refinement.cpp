@@ -171,18 +171,26 @@ ChainRefinement::ChainRefinement(const RobotModel& robot, const LinkSurfaceSampl
 
 ChainRefinement::~ChainRefinement() = default;
 
+Eigen::MatrixXd ChainRefinement::freeBasis(const std::vector<std::uint8_t>& free) {
+  int m = 0;
+  for (std::uint8_t f : free) m += f ? 1 : 0;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(Eigen::Index(free.size()), m);
+  for (std::size_t c = 0, k = 0; c < free.size(); ++c)
+    if (free[c]) B(Eigen::Index(c), Eigen::Index(k++)) = 1.0;
+  return B;
+}
+
 RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q0,
-                                         const std::vector<std::uint8_t>& free, const std::vector<std::uint8_t>& active,
+                                         const Eigen::MatrixXd& basis, const std::vector<std::uint8_t>& active,
                                          const RefinementParams& prm) const {
   const RobotModel& robot = impl_->robot;
   const int n = 6 + robot.dof();
-  if (q0.size() != robot.dof() || int(free.size()) != n || active.size() != robot.links.size())
+  if (q0.size() != robot.dof() || basis.rows() != n || active.size() != robot.links.size())
     throw InternalError("ChainRefinement::refine: sizes do not match the robot");
   if (prm.max_distance_schedule_m.empty() || prm.max_iterations_per_level < 1)
     throw InternalError("ChainRefinement::refine: empty schedule");
-  std::vector<int> cols;
-  for (int c = 0; c < n; ++c)
-    if (free[std::size_t(c)]) cols.push_back(c);
+  const Eigen::MatrixXd& B = basis;
+  const bool any_free = B.cols() > 0;
 
   RefinementResult out;
   out.T_world_base = T_world_base;
@@ -196,30 +204,32 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
       const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
       last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight);
       ++out.iterations;
-      if (cols.empty() || last.weight <= 0.0) {
+      if (!any_free || last.weight <= 0.0) {
         level_converged = true;
         break;
       }
-      Eigen::MatrixXd H(cols.size(), cols.size());
-      Eigen::VectorXd g(cols.size());
-      for (std::size_t a = 0; a < cols.size(); ++a) {
-        g[Eigen::Index(a)] = last.g[cols[a]];
-        for (std::size_t b = 0; b < cols.size(); ++b) H(Eigen::Index(a), Eigen::Index(b)) = last.H(cols[a], cols[b]);
-      }
-      const Eigen::VectorXd diag = H.diagonal().cwiseMax(1e-12 * std::max(1.0, H.diagonal().maxCoeff()));
+      // Normal equations in the free coordinates: delta = B * d.
+      Eigen::MatrixXd H = B.transpose() * last.H * B;
+      const Eigen::VectorXd g = B.transpose() * last.g;
+      // Marquardt scaling with a floor: a direction the data hardly sees (a round flange's roll) gets
+      // damped like an average one instead of taking a huge step on noise.
+      const Eigen::VectorXd raw_diag = H.diagonal();
+      const double mean_diag = raw_diag.mean();
+      const Eigen::VectorXd diag = raw_diag.cwiseMax(prm.damping_floor * std::max(1e-30, mean_diag));
       H.diagonal() += prm.damping * diag;
+      H.diagonal() += (diag - raw_diag).cwiseMax(0.0);
       const Eigen::VectorXd step = H.ldlt().solve(-g);
       if (!step.allFinite()) break;
-      Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
-      for (std::size_t a = 0; a < cols.size(); ++a) {
-        if (cols[a] < 6)
-          twist[cols[a]] = step[Eigen::Index(a)];
-        else
-          out.q[cols[a] - 6] += step[Eigen::Index(a)];
-      }
+      // How far the step moves the matched surfaces, RMS along their normals, per parameter.
+      double surface_motion = 0.0;
+      for (Eigen::Index a = 0; a < step.size(); ++a)
+        surface_motion = std::max(surface_motion, std::abs(step[a]) * std::sqrt(std::max(0.0, raw_diag[a]) / last.weight));
+      const Eigen::VectorXd delta = B * step;
+      const Eigen::Matrix<double, 6, 1> twist = delta.head<6>();
+      out.q += delta.tail(robot.dof());
       out.T_world_base = fit::applyBaseTwist(out.T_world_base, twist);
       fit::clampToLimits(robot, out.q);
-      if (step.cwiseAbs().maxCoeff() < prm.step_tolerance) {
+      if (surface_motion < prm.surface_motion_tolerance_m) {
         level_converged = true;
         break;
       }
@@ -236,14 +246,13 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
   out.joint_std_rad = Eigen::VectorXd::Constant(robot.dof(), std::numeric_limits<double>::infinity());
   for (int j = 0; j < robot.dof(); ++j)
     if (last.motion[j] > 0.0) out.joint_observability[j] = last.H(6 + j, 6 + j) / last.motion[j];
-  if (!cols.empty() && last.weight > 0.0) {
-    Eigen::MatrixXd H(cols.size(), cols.size());
-    for (std::size_t a = 0; a < cols.size(); ++a)
-      for (std::size_t b = 0; b < cols.size(); ++b) H(Eigen::Index(a), Eigen::Index(b)) = last.H(cols[a], cols[b]);
+  if (any_free && last.weight > 0.0) {
+    // Covariance of the free coordinates, mapped back: cov(delta) = B cov(d) B^T.
+    const Eigen::MatrixXd Hr = B.transpose() * last.H * B;
     const double sigma2 = last.wr2 / last.weight;
-    const Eigen::MatrixXd cov = sigma2 * H.completeOrthogonalDecomposition().pseudoInverse();
-    for (std::size_t a = 0; a < cols.size(); ++a)
-      if (cols[a] >= 6) out.joint_std_rad[cols[a] - 6] = std::sqrt(std::max(0.0, cov(Eigen::Index(a), Eigen::Index(a))));
+    const Eigen::MatrixXd cov = B * (sigma2 * Hr.completeOrthogonalDecomposition().pseudoInverse()) * B.transpose();
+    for (int j = 0; j < robot.dof(); ++j)
+      if (B.row(6 + j).squaredNorm() > 0.0) out.joint_std_rad[j] = std::sqrt(std::max(0.0, cov(6 + j, 6 + j)));
   }
   return out;
 }

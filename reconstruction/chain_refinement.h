@@ -30,14 +30,21 @@ namespace twin {
 
 struct RefinementParams {
   // Correspondence trim per level (m): coarse to fine. Each level runs until the step is below
-  // step_tolerance or max_iterations_per_level is reached.
+  // surface_motion_tolerance_m or max_iterations_per_level is reached.
   std::vector<double> max_distance_schedule_m = {0.05, 0.025, 0.012, 0.008};
   double kernel_scale_min_m = 0.002;  // Geman-McClure scale floor (about the range noise)
   double kernel_scale_fraction = 0.33;  // scale = max(floor, fraction * trim)
   int max_iterations_per_level = 20;
-  double step_tolerance = 1e-5;  // rad and m (0.0006 deg, 10 um): below scan noise
+  // A level has converged when the step moves the matched surfaces by less than this (RMS along
+  // their normals, for the parameter that moves them most). Re-association alone keeps steps of
+  // 3-7 um going at the last trim (correspondences switching between neighbours), so this sits just
+  // above that floor and far below scan noise.
+  double surface_motion_tolerance_m = 1e-5;
   double model_to_scan_weight = 0.5;
-  double damping = 1e-4;  // Levenberg: H + damping * diag(H)
+  double damping = 1e-4;  // Marquardt: H + damping * diag(H)
+  // diag(H) entries below damping_floor * mean(diag H) are raised to it (and added to H), so an
+  // unobservable direction stays put instead of wandering on noise.
+  double damping_floor = 1e-3;
 };
 
 // The scan as the refinement sees it: thinned points near the robot, which station measured each.
@@ -56,7 +63,7 @@ struct RefinementResult {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   Eigen::VectorXd q;
   int iterations = 0;
-  bool converged = false;  // every level ended on a step below tolerance
+  bool converged = false;  // every level ended on a step below the surface-motion tolerance
   double cost = 0.0;       // robust cost at the last iteration, per weighted correspondence
   std::vector<LinkResidual> links;  // per robot link
   // Observability of each joint (q order): the part of the points' motion that the point-to-plane
@@ -72,10 +79,14 @@ class ChainRefinement {
   ChainRefinement(const RobotModel& robot, const LinkSurfaceSamples& samples, const FitScan& scan);
   ~ChainRefinement();
 
-  // free: 6 + dof flags (base twist, then q); active: one flag per link (links whose terms count).
+  // basis: (6 + dof) x m, the directions the step may take in [base twist, q] (a column per free
+  // coordinate: freeBasis for plain flags, or e.g. a yaw about the base's own axis); active: one
+  // flag per link (links whose terms count).
   RefinementResult refine(const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q,
-                          const std::vector<std::uint8_t>& free, const std::vector<std::uint8_t>& active,
+                          const Eigen::MatrixXd& basis, const std::vector<std::uint8_t>& active,
                           const RefinementParams& params) const;
+  // Unit columns of the flagged coordinates.
+  static Eigen::MatrixXd freeBasis(const std::vector<std::uint8_t>& free);
 
  private:
   struct Impl;

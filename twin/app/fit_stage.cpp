@@ -90,7 +90,7 @@ std::string fitJson(const CellConfig& cell, const std::vector<RobotModel>& robot
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const RobotModel& m = robots[i];
     const ArticulatedFitResult& r = result.robots[i];
-    json joints = json::object(), stds = json::object(), observability = json::object();
+    json joints = json::object(), stds = json::object(), observability = json::object(), margins = json::object();
     for (int k = 0; k < m.dof(); ++k) {
       const Joint& j = m.joints[std::size_t(m.actuated_joints[std::size_t(k)])];
       const double v = r.q[k];
@@ -102,6 +102,7 @@ std::string fitJson(const CellConfig& cell, const std::vector<RobotModel>& robot
       stds[j.name] = std::isfinite(sd) ? json(roundSignificant(j.type == JointType::kPrismatic ? sd * 1e3 : sd * 180.0 / M_PI, 4))
                                        : json(nullptr);
       observability[j.name] = roundSignificant(r.joint_observability.size() ? r.joint_observability[k] : 0.0, 4);
+      margins[j.name] = roundSignificant(std::size_t(k) < r.joint_margins.size() ? r.joint_margins[std::size_t(k)] : 0.0, 4);
     }
     json unobservable = json::array();
     for (int k : r.unobservable_joints) unobservable.push_back(m.joints[std::size_t(m.actuated_joints[std::size_t(k)])].name);
@@ -124,6 +125,7 @@ std::string fitJson(const CellConfig& cell, const std::vector<RobotModel>& robot
     entry["diagnostics"] = {{"joint_std", stds},  // deg (mm for prismatic joints), from the final normal matrix
                             {"joint_observability", observability},
                             {"coarse_flat_joints", flat},
+                            {"coarse_margins", margins},
                             {"coarse_evaluations", r.coarse_evaluations},
                             {"coarse_time_s", roundSignificant(r.coarse_seconds, 4)},
                             {"scan_points_near", r.scan_points_near},
