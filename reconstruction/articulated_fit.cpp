@@ -6,6 +6,8 @@
 
 #include "reconstruction/internal/chain_model.h"
 #include "reconstruction/link_surface_samples.h"
+#include "reconstruction/point_kd_tree.h"
+#include "twin/core/kinematics.h"
 #include "reconstruction/scan_distance_field.h"
 #include "reconstruction/voxel_subsample.h"
 #include "twin/core/error.h"
@@ -23,11 +25,83 @@ double meshRadius(const Mesh& mesh) {
   return r;
 }
 
+// Mean over the base samples that face a station of min(d, tau)^2, d to the nearest scan point.
+double baseSurfaceScore(const LinkSurfaceSamples& samples, const std::vector<int>& base_links,
+                        const std::vector<Eigen::Isometry3d>& T, const PointKdTree& scan,
+                        const std::vector<Eigen::Vector3d>& stations, double tau) {
+  double cost = 0.0;
+  std::size_t n = 0;
+  for (int l : base_links) {
+    const LinkSamples& ls = samples.links[std::size_t(l)];
+    for (std::size_t i = 0; i < ls.size(); ++i) {
+      const Eigen::Vector3d x = T[std::size_t(l)] * ls.points[i];
+      const Eigen::Vector3d nw = T[std::size_t(l)].linear() * ls.normals[i];
+      bool faces = stations.empty();
+      for (const Eigen::Vector3d& s : stations) faces = faces || nw.dot(s - x) > 0.0;
+      if (!faces) continue;
+      const double d = std::min(scan.nearest(x, tau).distance, tau);
+      cost += d * d;
+      ++n;
+    }
+  }
+  return n ? cost / double(n) : 0.0;
+}
+
+// A base that is round about the first joint's axis leaves base yaw and the first joint angle
+// traded against each other: every (yaw + d, q1 - d) poses the arm alike. The coarse field is too
+// blunt for the small features that break the tie (a cable outlet, a foot), so sweep d on the fine
+// scan, scoring the base links alone, and keep the best before the last refinement.
+bool resolveBaseYaw(const RobotModel& robot, const LinkSurfaceSamples& samples, const fit::ChainGroups& groups,
+                    const PointKdTree& scan, const std::vector<Eigen::Vector3d>& stations, Eigen::Isometry3d& T,
+                    Eigen::VectorXd& q, double range_deg, bool& ambiguous) {
+  ambiguous = false;
+  if (robot.dof() == 0 || groups.groups[1].empty()) return false;
+  const Joint& j1 = robot.joints[std::size_t(robot.actuated_joints[0])];
+  if (j1.type == JointType::kPrismatic || groups.link_group[std::size_t(j1.parent_link)] != 0) return false;
+  const std::vector<Eigen::Isometry3d> poses = forwardKinematics(robot, T, q);
+  const Eigen::Isometry3d& T1 = poses[std::size_t(j1.child_link)];
+  const Eigen::Vector3d axis = (T1.linear() * j1.axis).normalized(), origin = T1.translation();
+  const auto turned = [&](double d) {
+    Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+    R.linear() = Eigen::AngleAxisd(d, axis).toRotationMatrix();
+    R.translation() = origin - R.linear() * origin;
+    return Eigen::Isometry3d(R * T);
+  };
+  double best_d = 0.0, best = 1e300;
+  const double step = 0.5 * M_PI / 180.0;
+  const int n = int(std::ceil(range_deg * M_PI / 180.0 / step));
+  std::vector<std::pair<double, double>> profile;
+  for (int k = -n; k <= n; ++k) {
+    const double d = k * step;
+    Eigen::VectorXd qk = q;
+    qk[0] -= d;
+    const double s = baseSurfaceScore(samples, groups.groups[0], forwardKinematics(robot, turned(d), qk), scan,
+                                      stations, 0.01);
+    profile.emplace_back(d, s);
+    if (s < best - 1e-12) {
+      best = s;
+      best_d = d;
+    }
+  }
+  // The yaw is seen when the best turn beats every turn 5 degrees or more away by 5 %: a dip, not
+  // a slope across a base the scan hardly shows.
+  ambiguous = false;
+  for (const auto& [d, s] : profile)
+    if (std::abs(d - best_d) >= 5.0 * M_PI / 180.0 && s < 1.05 * best) ambiguous = true;
+  if (ambiguous || best_d == 0.0) return false;
+  T = turned(best_d);
+  q[0] -= best_d;
+  fit::clampToLimits(robot, q);
+  return true;
+}
+
 // One pass of the chain: Kawasaki's sequential stages (base, then joint by joint on the links it
 // carries), then all parameters together.
 RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement& refinement,
                                  const fit::ChainGroups& groups, const CoarseCandidate& start,
-                                 const ArticulatedFitParams& prm) {
+                                 const LinkSurfaceSamples& samples, const PointKdTree& scan_tree,
+                                 const std::vector<Eigen::Vector3d>& stations, const ArticulatedFitParams& prm,
+                                 bool& base_yaw_ambiguous) {
   const int n = 6 + robot.dof();
   RefinementParams sequential = prm.refinement;
   sequential.max_distance_schedule_m = prm.sequential_schedule_m;
@@ -54,6 +128,14 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
       basis(5 + Eigen::Index(g), 0) = 1.0;
     }
     const RefinementResult r = refinement.refine(T, q, basis, active, sequential);
+    T = r.T_world_base;
+    q = r.q;
+    iterations += r.iterations;
+  }
+  if (resolveBaseYaw(robot, samples, groups, scan_tree, stations, T, q, prm.coarse.base_yaw_range_deg,
+                     base_yaw_ambiguous)) {
+    const RefinementResult r = refinement.refine(T, q, Eigen::MatrixXd::Identity(n, n),
+                                                 std::vector<std::uint8_t>(robot.links.size(), 1), sequential);
     T = r.T_world_base;
     q = r.q;
     iterations += r.iterations;
@@ -150,22 +232,34 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     fs.station.push_back(near_station[i]);
   }
   out.scan_points_used = fs.points.size();
+  {
+    std::vector<Eigen::Vector3f> fine_f;
+    for (const Eigen::Vector3d& p : fs.points) fine_f.push_back(p.cast<float>());
+    fs.sparse.assign(fs.points.size(), 0);
+    for (std::size_t i : voxelSubsample(fine_f, 2.0 * prm.fine_voxel_m)) fs.sparse[i] = 1;
+  }
   LinkSurfaceSampleParams fine_sp;
   fine_sp.spacing_m = prm.fine_sample_spacing_m;
   fine_sp.max_samples_per_link = prm.fine_samples_per_link;
   fine_sp.seed = prm.seed + 1;
   const LinkSurfaceSamples fine_samples = sampleLinkSurfaces(robot, fine_sp);
   const ChainRefinement refinement(robot, fine_samples, fs);
+  const PointKdTree scan_tree(fs.points);
   const fit::ChainGroups groups = fit::chainGroups(robot);
   std::optional<RefinementResult> best;
   std::size_t best_candidate = 0;
   const std::size_t tries = std::min<std::size_t>(coarse.candidates.size(), std::size_t(std::max(1, prm.refined_candidates)));
   for (std::size_t c = 0; c < tries; ++c) {
-    RefinementResult r = refineCandidate(robot, refinement, groups, coarse.candidates[c], prm);
+    // A runner-up the coarse score already puts far behind is not worth a refinement.
+    if (c > 0 && coarse.candidates[c].score > coarse.candidates[0].score * (1.0 + prm.runner_up_score_ratio)) break;
+    bool yaw_ambiguous = false;
+    RefinementResult r = refineCandidate(robot, refinement, groups, coarse.candidates[c], fine_samples, scan_tree,
+                                         stations, prm, yaw_ambiguous);
     out.iterations += r.iterations;
     if (!best || r.cost < best->cost) {
       best = std::move(r);
       best_candidate = c;
+      out.base_yaw_observable = !yaw_ambiguous;
     }
   }
   if (!best) {
@@ -190,7 +284,13 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   out.joint_margins = coarse.candidates[best_candidate].joint_margins;
   for (int j = 0; j < robot.dof(); ++j) {
     const bool ambiguous = std::size_t(j) < out.joint_margins.size() && out.joint_margins[std::size_t(j)] < prm.min_joint_margin;
-    if (!(out.joint_observability[j] >= prm.min_joint_observability) || ambiguous) out.unobservable_joints.push_back(j);
+    const Joint& joint = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])];
+    const double std_limit = joint.type == JointType::kPrismatic ? prm.max_joint_std_deg * 1e-3 : prm.max_joint_std_deg * M_PI / 180.0;
+    const bool loose = !(out.joint_std_rad[j] <= std_limit);  // prismatic: the limit reads as mm
+    // A round base leaves its yaw and the first joint traded against each other: neither is known.
+    const bool traded = j == 0 && !out.base_yaw_observable;
+    if (!(out.joint_observability[j] >= prm.min_joint_observability) || ambiguous || loose || traded)
+      out.unobservable_joints.push_back(j);
   }
   if (!best->converged) {
     out.status = ArticulatedFitResult::Status::kNotConverged;

@@ -39,12 +39,16 @@ struct ArticulatedFitParams {
   double fine_sample_spacing_m = 0.01;    // link samples for the model-to-scan term
   std::size_t fine_samples_per_link = 4000;
   double crop_margin_m = 0.15;            // beyond the robot's reach and the base search box
-  int refined_candidates = 2;             // coarse candidates carried through refinement
+  int refined_candidates = 2;             // coarse candidates carried through refinement ...
+  double runner_up_score_ratio = 0.15;    // ... when within this fraction of the best coarse score
   // A joint with observability below this is reported unobservable (its angle not measured).
   double min_joint_observability = 0.002;
   // ... and so is a joint whose coarse score margin (chain_coarse_search.h) is below this: two
   // angles fit the scan alike, so the one reported would be a guess.
   double min_joint_margin = 0.004;
+  // ... and so is a joint whose standard deviation from the final normal equations exceeds this
+  // (deg): the scan holds it too loosely for the angle to mean anything.
+  double max_joint_std_deg = 0.25;
   // Converged also needs this many scan points matched to the robot at the end.
   std::size_t min_inliers = 200;
   std::uint64_t seed = 1;
@@ -64,6 +68,10 @@ struct ArticulatedFitResult {
   Eigen::VectorXd q;
   std::vector<FittedLink> links;           // every link of the model, model order
   std::vector<int> unobservable_joints;    // q indices
+  // False when the base links show the scan nothing that fixes their turn about the first joint's
+  // axis (a round base, or one the scan hardly sees): base yaw and the first joint are then only
+  // known together, and the first joint is listed unobservable.
+  bool base_yaw_observable = true;
   Eigen::VectorXd joint_observability;     // q order (chain_refinement.h)
   Eigen::VectorXd joint_std_rad;
   std::vector<int> flat_joints;            // q indices whose coarse score curve was flat

@@ -131,11 +131,25 @@ std::vector<BasePose> searchBase(const PoseScore& base_only, const PoseScore& wi
     scoreBases(shifts, with_first, T_rough);
     evaluations += shifts.size() * first_cost;
     std::vector<BasePose> more = distinctBest(shifts, 20, 2.0 * step, 2.0 * ystep);
+    // Each shift at the rough yaw, then turned through the whole yaw range: the base's own shape
+    // decides the yaw that the first joint would otherwise absorb.
+    for (BasePose& m : more) {
+      std::vector<BasePose> turns;
+      for (int iy = -nyaw; iy <= nyaw; ++iy) {
+        BasePose b = m;
+        b.p[3] = iy * ystep;
+        turns.push_back(b);
+      }
+      scoreBases(turns, with_first, T_rough);
+      evaluations += turns.size() * first_cost;
+      m = *std::min_element(turns.begin(), turns.end(),
+                            [](const BasePose& a, const BasePose& b) { return a.score < b.score; });
+    }
     scoreBases(seeds, with_first, T_rough);
     evaluations += seeds.size() * first_cost;
     seeds.insert(seeds.end(), more.begin(), more.end());
   }
-  seeds = distinctBest(seeds, 8, 2.0 * step, 2.0 * ystep);
+  seeds = distinctBest(seeds, 4, 2.0 * step, 2.0 * ystep);
   // Hill climbing on the 80 neighbours at half, then a quarter of the grid step.
   for (BasePose& s : seeds) {
     for (double f : {0.5, 0.25}) {

@@ -80,7 +80,7 @@ struct ChainRefinement::Impl {
 
   // One linearization at the current state, trim d_max and kernel scale k.
   Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active, double d_max, double k,
-                    double m2s_weight) const {
+                    double m2s_weight, bool sparse_only) const {
     const int n = 6 + robot.dof();
     const std::size_t nl = robot.links.size();
     std::vector<int> active_links;
@@ -109,6 +109,7 @@ struct ChainRefinement::Impl {
           Eigen::Vector3d x, nw;
           row.setZero();
           if (item < n_scan) {
+            if (sparse_only && !scan.sparse[item]) continue;
             const Eigen::Vector3d& p = scan.points[item];
             SurfaceNearest best;
             best.distance = d_max;
@@ -167,6 +168,8 @@ ChainRefinement::ChainRefinement(const RobotModel& robot, const LinkSurfaceSampl
     : impl_(std::make_unique<Impl>(robot, samples, scan)) {
   if (samples.links.size() != robot.links.size()) throw InternalError("ChainRefinement: samples of another robot");
   if (scan.station.size() != scan.points.size()) throw InternalError("ChainRefinement: one station per point");
+  if (!scan.sparse.empty() && scan.sparse.size() != scan.points.size())
+    throw InternalError("ChainRefinement: one sparse flag per point");
 }
 
 ChainRefinement::~ChainRefinement() = default;
@@ -202,7 +205,8 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
     bool level_converged = false;
     for (int it = 0; it < prm.max_iterations_per_level; ++it) {
       const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
-      last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight);
+      const bool sparse_only = !impl_->scan.sparse.empty() && d_max > prm.sparse_above_m;
+      last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight, sparse_only);
       ++out.iterations;
       if (!any_free || last.weight <= 0.0) {
         level_converged = true;

@@ -45,6 +45,7 @@ struct RefinementParams {
   // diag(H) entries below damping_floor * mean(diag H) are raised to it (and added to H), so an
   // unobservable direction stays put instead of wandering on noise.
   double damping_floor = 1e-3;
+  double sparse_above_m = 0.015;  // trims wider than this use only FitScan::sparse points
 };
 
 // The scan as the refinement sees it: thinned points near the robot, which station measured each.
@@ -52,6 +53,9 @@ struct FitScan {
   std::vector<Eigen::Vector3d> points;
   std::vector<std::int32_t> station;     // index into stations, -1 when unknown
   std::vector<Eigen::Vector3d> stations;  // scanner positions (world)
+  // Points of a coarser thinning (1 = kept), used while the trim is wide: early iterations only
+  // need the shape, and they are most of the iterations. Empty: every point at every level.
+  std::vector<std::uint8_t> sparse;
 };
 
 struct LinkResidual {

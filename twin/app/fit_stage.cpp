@@ -117,6 +117,7 @@ std::string fitJson(const CellConfig& cell, const std::vector<RobotModel>& robot
                   {"base", poseJson(r.T_world_base)},
                   {"joints", joints},
                   {"unobservable_joints", unobservable},
+                  {"base_yaw_observable", r.base_yaw_observable},
                   {"links", links},
                   {"iterations", r.iterations},
                   {"converged", r.converged()},
