@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <Eigen/QR>
 #include <cmath>
 
 #include "reconstruction/internal/chain_model.h"
@@ -95,6 +96,25 @@ bool resolveBaseYaw(const RobotModel& robot, const LinkSurfaceSamples& samples, 
   return true;
 }
 
+// The direction in [base twist, q] that turns the base about the first joint's axis and the first
+// joint back by as much: the arm does not move. When the scan cannot see it, the final refinement
+// steps in the orthogonal complement only, so it neither wanders along it nor calls that motion
+// "not converged".
+Eigen::MatrixXd withoutBaseTrade(const RobotModel& robot, const Eigen::Isometry3d& T, const Eigen::VectorXd& q) {
+  const int n = 6 + robot.dof();
+  const Joint& j1 = robot.joints[std::size_t(robot.actuated_joints[0])];
+  const Eigen::Isometry3d T1 = forwardKinematics(robot, T, q)[std::size_t(j1.child_link)];
+  const Eigen::Vector3d a = (T1.linear() * j1.axis).normalized(), o = T1.translation();
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  v.head<3>() = o.cross(a);  // x' = x + d a x (x - o): rho = o x a, phi = a
+  v.segment<3>(3) = a;
+  v[6] = -1.0;
+  // Orthonormal complement of v: the last n - 1 columns of a full QR of v.
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(v);
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  return Q.rightCols(n - 1);
+}
+
 // One pass of the chain: Kawasaki's sequential stages (base, then joint by joint on the links it
 // carries), then all parameters together.
 RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement& refinement,
@@ -140,7 +160,9 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
     q = r.q;
     iterations += r.iterations;
   }
-  RefinementResult all = refinement.refine(T, q, Eigen::MatrixXd::Identity(n, n),
+  Eigen::MatrixXd final_basis = Eigen::MatrixXd::Identity(n, n);
+  if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, T, q);
+  RefinementResult all = refinement.refine(T, q, final_basis,
                                            std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
   all.iterations += iterations;
   return all;
