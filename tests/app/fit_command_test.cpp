@@ -103,6 +103,29 @@ TEST(FitCommand, AnotherStateAndTheOppositeOffset) {
   expectAcceptance(s);
 }
 
+// A real robot model (../shared/assets) with static packs, two stations: the acceptance figures on
+// the joints the fit calls observable, and the bare flange (no tool in this cell) reported, not
+// guessed.
+TEST(FitCommand, KukaKr210FromItsRoughPose) {
+  const fs::path dir = test::scratchDir();
+  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/kr210/cell.yaml").string() + " --out " +
+                                    (dir / "synth").string(), dir);
+  ASSERT_EQ(synth.status, 0) << synth.err;
+  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
+                                   " --json " + (dir / "eval.json").string(), dir);
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
+  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
+  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
+  const auto hidden = e.at("unobservable_joints");
+  EXPECT_EQ(std::count(hidden.begin(), hidden.end(), "joint_a6"), 1) << hidden.dump();
+  EXPECT_LE(hidden.size(), 1u) << hidden.dump();
+}
+
 void expectBadInput(const TwinRun& r, const std::string& pattern, const fs::path& out) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(std::regex_search(r.err, std::regex(pattern))) << r.err;
