@@ -33,3 +33,6 @@ twin_add_bench(articulated_fit_bench articulated_fit_bench.cpp LIBS twin_reconst
   nlohmann_json::nlohmann_json)
 target_include_directories(articulated_fit_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(articulated_fit_bench PRIVATE ${PCL_DEFINITIONS})
+
+# Harness segmentation: time of each step and candidate points per second on synthesized cells.
+twin_add_bench(harness_segmentation_bench harness_segmentation_bench.cpp LIBS twin_reconstruction twin_core)

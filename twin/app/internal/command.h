@@ -30,5 +30,6 @@ CommandSpec convertCommand();
 CommandSpec synthCommand();
 CommandSpec evalCommand();
 CommandSpec fitCommand();
+CommandSpec segmentCommand();
 
 }  // namespace twin::app

@@ -1,0 +1,250 @@
+#include "reconstruction/clamp_rope_tracking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "reconstruction/neighbour_search.h"
+
+namespace twin {
+namespace {
+
+struct Slab {
+  std::vector<std::uint32_t> index;
+  std::vector<Eigen::Vector2d> across;  // coordinates in the plane across the track
+  double mean_t = 0.0;
+};
+
+// The points with 0 < t <= length ahead of `centre` along `dir`, within `lateral` of the line.
+Slab slabAhead(const NeighbourSearch& search, const Eigen::Vector3d& centre, const Eigen::Vector3d& dir,
+               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double length, double lateral,
+               std::vector<Neighbour>& found) {
+  Slab s;
+  const Eigen::Vector3d mid = centre + 0.5 * length * dir;
+  search.radius(mid.cast<float>(), float(std::sqrt(0.25 * length * length + lateral * lateral)), found);
+  double sum_t = 0.0;
+  for (const Neighbour& f : found) {
+    const Eigen::Vector3d v = search.points()[f.index].cast<double>() - centre;
+    const double t = v.dot(dir);
+    if (t <= 0.0 || t > length) continue;
+    const Eigen::Vector2d q(v.dot(e1), v.dot(e2));
+    if (q.norm() > lateral) continue;
+    s.index.push_back(f.index);
+    s.across.push_back(q);
+    sum_t += t;
+  }
+  if (!s.index.empty()) s.mean_t = sum_t / double(s.index.size());
+  return s;
+}
+
+// Rotates `from` towards `to` by at most `max_angle` (both unit).
+Eigen::Vector3d limitTurn(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double max_angle) {
+  const double c = std::clamp(from.dot(to), -1.0, 1.0);
+  const double angle = std::acos(c);
+  if (angle <= max_angle) return to;
+  Eigen::Vector3d axis = from.cross(to);
+  if (axis.norm() < 1e-12) axis = from.unitOrthogonal();
+  return Eigen::AngleAxisd(max_angle, axis.normalized()) * from;
+}
+
+// Whether the track has entered a clamp (another one, or its own again from the other side after
+// going around) the way a harness does: through a mounting surface, near the bore axis, running
+// along it. A harness passing by a clamp is not held by it. Records the end.
+bool arrivedAt(const std::vector<ClampCuttingPlanes>& clamps, int start, const Eigen::Vector3d& centre,
+               const Eigen::Vector3d& previous, RopeTrack& track) {
+  const double r = track.radius_m;
+  const Eigen::Vector3d step = centre - previous;
+  for (std::size_t j = 0; j < clamps.size(); ++j) {
+    if (int(j) == start && track.length_m < 4.0 * r) continue;
+    const ClampCuttingPlanes& c = clamps[j];
+    const Eigen::Vector3d q = c.T_clamp_world * centre;
+    if (q.x() < c.body.min().x() - r || q.x() > c.body.max().x() + r) continue;
+    if (std::hypot(q.y(), q.z()) > 1.5 * r) continue;
+    const Eigen::Vector3d axis = c.T_world_clamp.linear().col(0);
+    if (step.norm() > 1e-9 && std::abs(axis.dot(step.normalized())) < 0.7) continue;
+    track.end = RopeTrack::End::kClamp;
+    track.end_clamp = int(j);
+    track.end_face = c.side(previous) < 0 ? -1 : 1;
+    return true;
+  }
+  return false;
+}
+
+// The earlier track whose centerline passes within half the smaller radius of `centre`,
+// running parallel to `dir` (|cos| >= 0.8) there; -1 if none.
+int runsAlong(const std::vector<RopeTrack>& tracks, std::size_t before, const Eigen::Vector3d& centre,
+              const Eigen::Vector3d& dir, double radius) {
+  for (std::size_t t = 0; t < before; ++t) {
+    if (tracks[t].released) continue;
+    const std::vector<Eigen::Vector3d>& line = tracks[t].centerline;
+    // Two fits of one tube agree to a fraction of its radius; touching tubes are a radius sum apart.
+    const double reach = 0.5 * std::min(radius, tracks[t].radius_m);
+    for (std::size_t k = 1; k < line.size(); ++k) {
+      if ((line[k] - centre).squaredNorm() > reach * reach) continue;
+      const Eigen::Vector3d seg = line[k] - line[k - 1];
+      if (seg.norm() < 1e-9) continue;
+      if (std::abs(seg.normalized().dot(dir)) >= 0.8) return int(t);
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+Eigen::Vector2d fitCircleCentre(const std::vector<Eigen::Vector2d>& points, double radius, const Eigen::Vector2d& start,
+                                double tolerance, double max_offset, int iterations) {
+  if (points.size() < 3) return start;
+  Eigen::Vector2d c = start;
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& q : points) {
+      const Eigen::Vector2d d = q - c;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      const double e = n - radius;
+      const Eigen::Vector2d J = -d / n;  // d e / d c
+      const double w = 1.0 / (1.0 + (e / tolerance) * (e / tolerance));  // Cauchy
+      H += w * J * J.transpose();
+      g += w * J * e;
+    }
+    H += 1e-9 * Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d step = -H.ldlt().solve(g);
+    c += step;
+    if ((c - start).norm() > max_offset) c = start + max_offset * (c - start).normalized();
+    if (step.norm() < 1e-6) break;
+  }
+  return c;
+}
+
+RopeTracker::RopeTracker(std::vector<Eigen::Vector3f> points, std::vector<ClampCuttingPlanes> clamps,
+                         const RopeTrackParams& params)
+    : points_(std::move(points)), clamps_(std::move(clamps)), params_(params) {
+  owner_.assign(points_.size(), -1);
+  residual_.assign(points_.size(), 0.0f);
+  if (!points_.empty()) search_ = std::make_unique<NeighbourSearch>(points_);
+}
+
+RopeTracker::~RopeTracker() = default;
+
+bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d dir, int start_clamp,
+                       double start_offset) {
+  const double r = track.radius_m;
+  const double three_sigma = 3.0 * params_.noise_sigma_m;
+  const double slab = params_.slab_factor * r;
+  const double lateral = params_.search_factor * r + three_sigma;
+  const double claim = std::max(params_.claim_factor * r, params_.claim_min_m + three_sigma);
+  const double max_turn = params_.max_turn_deg * std::numbers::pi / 180.0;
+  const auto id = std::int32_t(tracks_.size());  // the index it will get
+  std::vector<Neighbour> found;
+  double gap = 0.0;
+  bool started = false;
+  int along_track = -1, along_steps = 0;
+  track.centerline.push_back(centre);
+  auto skip = [&]() {  // no harness ahead: cross an occlusion straight ahead, up to max_gap
+    gap += slab;
+    const Eigen::Vector3d previous = centre;
+    centre += slab * dir;
+    track.length_m += slab;
+    return gap > params_.max_gap_m || arrivedAt(clamps_, start_clamp, centre, previous, track);
+  };
+  while (track.length_m < params_.max_length_m) {
+    const Eigen::Vector3d e1 = dir.unitOrthogonal(), e2 = dir.cross(e1);
+    const Slab s = slabAhead(*search_, centre, dir, e1, e2, slab, lateral, found);
+    if (s.index.size() < params_.min_points) {
+      // Also before the first fit: the harness may be hidden right at the clamp.
+      if (skip()) break;
+      continue;
+    }
+    const double max_offset = started ? r : start_offset;
+    const Eigen::Vector2d c = fitCircleCentre(s.across, r, Eigen::Vector2d::Zero(), claim, max_offset);
+    std::vector<std::uint32_t> mine;
+    std::vector<float> residual;
+    for (std::size_t m = 0; m < s.index.size(); ++m) {
+      const double e = std::abs((s.across[m] - c).norm() - r);
+      if (e > claim) continue;
+      mine.push_back(s.index[m]);
+      residual.push_back(float(e));
+    }
+    if (mine.size() < params_.min_points / 2) {
+      if (skip()) break;  // points ahead, but not on this harness's surface
+      continue;
+    }
+    started = true;
+    gap = 0.0;
+    // A point goes to the track whose tube surface it fits best: a crossing harness keeps its own.
+    for (std::size_t m = 0; m < mine.size(); ++m) {
+      const std::uint32_t q = mine[m];
+      if (owner_[q] < 0 || residual[m] < residual_[q]) {
+        owner_[q] = id;
+        residual_[q] = residual[m];
+      }
+    }
+    const Eigen::Vector3d next = centre + s.mean_t * dir + c.x() * e1 + c.y() * e2;
+    const Eigen::Vector3d step = next - centre;
+    if (step.norm() > 1e-9) dir = limitTurn(dir, step.normalized(), max_turn);
+    track.length_m += step.norm();
+    const Eigen::Vector3d previous = centre;
+    centre = next;
+    track.centerline.push_back(centre);
+    if (arrivedAt(clamps_, start_clamp, centre, previous, track)) break;
+    // Running along the same earlier track for a few steps: the same harness (harnesses of
+    // other radii that merely cross need longer, as simulated ones may pass through each other).
+    const int along = runsAlong(tracks_, tracks_.size(), centre, dir, r);
+    along_steps = along >= 0 && along == along_track ? along_steps + 1 : (along >= 0 ? 1 : 0);
+    along_track = along;
+    if (along >= 0) {
+      const double r_other = tracks_[std::size_t(along)].radius_m;
+      const bool same_size = std::abs(r_other - r) <= 0.25 * std::max(r, r_other);
+      if (along_steps >= (same_size ? 2 : 4)) {
+        track.end = RopeTrack::End::kTrack;
+        track.end_track = along;
+        break;
+      }
+    }
+  }
+  return started;
+}
+
+void RopeTracker::trackFromClamps(const std::vector<double>& radii) {
+  if (!search_) return;
+  for (std::size_t k = 0; k < clamps_.size(); ++k) {
+    for (const int face : {-1, 1}) {
+      const CuttingPlane& plane = face < 0 ? clamps_[k].lower : clamps_[k].upper;
+      RopeTrack track;
+      track.clamp = int(k);
+      track.face = face;
+      track.radius_m = radii[k];
+      // Out of the bore the harness is coaxial with the clamp: the first centre stays near it.
+      const bool started = grow(track, plane.point, plane.normal, int(k), 0.5 * radii[k]);
+      // A surface whose harness is already traced ahead still tells which harness it holds.
+      if (started || track.end == RopeTrack::End::kTrack) tracks_.push_back(std::move(track));
+    }
+  }
+}
+
+int RopeTracker::trackFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& dir, double radius) {
+  if (!search_) return -1;
+  RopeTrack track;
+  track.radius_m = radius;
+  // Start a little behind the given surface point so that its slab holds it.
+  if (!grow(track, start - 0.5 * params_.slab_factor * radius * dir, dir.normalized(), -1, 1.5 * radius)) return -1;
+  tracks_.push_back(std::move(track));
+  return int(tracks_.size()) - 1;
+}
+
+void RopeTracker::release(int track) {
+  tracks_[std::size_t(track)].released = true;
+  for (std::int32_t& o : owner_) {
+    if (o == track) o = -1;
+  }
+}
+
+void RopeTracker::finish() {
+  for (RopeTrack& t : tracks_) t.points.clear();
+  for (std::size_t q = 0; q < points_.size(); ++q) {
+    if (owner_[q] >= 0) tracks_[std::size_t(owner_[q])].points.push_back(std::uint32_t(q));
+  }
+}
+
+}  // namespace twin

@@ -1,0 +1,102 @@
+// Following a dynamic harness out of its clamps (harness-reconstruction-from-tls, Sec. 4.3: dynamic
+// harnesses are secured at clamp positions and bounded by the clamps' mounting surfaces; Sec. 5.1,
+// Algorithm 1 Step 3: a polyline grows along the harness under an angular constraint).
+//
+// A harness leaves a clamp through its bore, along the clamp's x axis, with the bore's radius. From
+// each mounting surface that has harness points beyond it, a track steps along the harness: the
+// points in a slab ahead of the current centre are fitted with a circle of that radius (robust
+// Gauss-Newton from the predicted centre, in the plane across the track), the centre moves there,
+// the direction turns by at most max_turn_deg per step, and the slab points on the fitted tube
+// surface are claimed (a point claimed twice goes to the track whose surface it fits better).
+// Occlusion gaps up to max_gap_m are crossed straight ahead. A track ends where it enters a clamp
+// along its bore, where it runs along an earlier track (the far end of the same harness, or the
+// trunk a branch joins), or where the harness points run out.
+//
+// Tracking tells touching or crossing harnesses apart where a neighbour graph cannot: a harness
+// that passes through or rests on another keeps its own axis and radius.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "reconstruction/clamp_cutting_planes.h"
+
+namespace twin {
+
+class NeighbourSearch;
+
+struct RopeTrackParams {
+  double slab_factor = 2.0;       // slab length ahead of the centre = slab_factor * radius
+  double search_factor = 2.0;     // lateral search = search_factor * radius + 3 sigma
+  double claim_factor = 0.4;      // claimed: | distance from axis - radius | <= claim_factor * radius
+  double claim_min_m = 0.006;     // ... and at least this (+ 3 sigma)
+  double max_gap_m = 0.10;        // occlusion crossed straight ahead (m)
+  double max_turn_deg = 15.0;     // per step (about a radius long)
+  double max_length_m = 10.0;
+  std::size_t min_points = 6;     // in a slab for a circle fit (and to start a track)
+  double noise_sigma_m = 0.002;
+};
+
+struct RopeTrack {
+  enum class End { kOpen, kClamp, kTrack };
+  int clamp = -1;  // start: clamp index and mounting surface (-1 lower, +1 upper); -1 for a free start
+  int face = 0;
+  double radius_m = 0.0;
+  std::vector<Eigen::Vector3d> centerline;  // centres, from the start outward
+  std::vector<std::uint32_t> points;        // claimed, indices into the tracked point list
+  End end = End::kOpen;
+  int end_clamp = -1;  // kClamp: the clamp entered and the surface it entered through
+  int end_face = 0;
+  int end_track = -1;  // kTrack: the earlier track it runs along
+  double length_m = 0.0;
+  bool released = false;  // its points were given back (RopeTracker::release)
+};
+
+class RopeTracker {
+ public:
+  RopeTracker(std::vector<Eigen::Vector3f> points, std::vector<ClampCuttingPlanes> clamps,
+              const RopeTrackParams& params);
+  ~RopeTracker();
+  RopeTracker(const RopeTracker&) = delete;
+  RopeTracker& operator=(const RopeTracker&) = delete;
+
+  // Tracks out of every clamp surface (radii: the harness radius at each clamp), clamps in
+  // order, lower surface first.
+  void trackFromClamps(const std::vector<double>& radii);
+  // A track from a point on the harness (not a clamp) along `dir`, e.g. into a branch a track
+  // passed by. The first centre is fitted within 1.5 radii of `start`. Returns the track's index,
+  // or -1 when it claimed nothing.
+  int trackFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& dir, double radius);
+  // Gives a track's points back (they keep no owner); the track stays, without points.
+  void release(int track);
+
+  const std::vector<RopeTrack>& tracks() const { return tracks_; }
+  // Per point: the claiming track, -1 for none. Track point lists are filled by finish().
+  const std::vector<std::int32_t>& owner() const { return owner_; }
+  // Fills every track's `points` from the owners.
+  void finish();
+  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+
+ private:
+  // Steps `track` from `centre` along `dir`; `start_tolerance` bounds the first fit's offset.
+  bool grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d dir, int start_clamp, double start_offset);
+
+  std::vector<Eigen::Vector3f> points_;
+  std::vector<ClampCuttingPlanes> clamps_;
+  RopeTrackParams params_;
+  std::unique_ptr<NeighbourSearch> search_;
+  std::vector<std::int32_t> owner_;
+  std::vector<float> residual_;
+  std::vector<RopeTrack> tracks_;
+};
+
+// The centre of a circle of known `radius` through 2-D points, robustly (Cauchy weights at scale
+// `tolerance`), by Gauss-Newton from `start`, kept within `max_offset` of it (a half-seen arc has a
+// mirror solution on its outer side). Returns start when fewer than 3 points.
+Eigen::Vector2d fitCircleCentre(const std::vector<Eigen::Vector2d>& points, double radius,
+                                const Eigen::Vector2d& start, double tolerance, double max_offset,
+                                int iterations = 10);
+
+}  // namespace twin

@@ -1,0 +1,141 @@
+// Tracking a harness out of its clamps (clamp_rope_tracking.h) on analytic tubes: a sagging tube
+// between two facing clamps, crossed by a thicker tube that passes through it (as simulated ropes
+// can), and the known-radius circle fit the tracking steps with.
+#include "reconstruction/clamp_rope_tracking.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "twin/core/mesh_primitives.h"
+
+namespace twin {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(FitCircleCentre, RecoversTheCentreOfAHalfSeenArc) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.0005);
+  const Eigen::Vector2d centre(0.004, -0.003);
+  const double r = 0.02;
+  std::vector<Eigen::Vector2d> pts;
+  for (int k = 0; k <= 30; ++k) {  // the visible half only
+    const double a = kPi * k / 30.0;
+    pts.push_back(centre + (r + noise(rng)) * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  pts.emplace_back(0.05, 0.05);  // an outlier
+  const Eigen::Vector2d c = fitCircleCentre(pts, r, Eigen::Vector2d::Zero(), 0.006, r);
+  EXPECT_NEAR((c - centre).norm(), 0.0, 0.001);
+  // Fewer than three points: the start.
+  EXPECT_EQ(fitCircleCentre({pts[0], pts[1]}, r, Eigen::Vector2d(1, 2), 0.006, r), Eigen::Vector2d(1, 2));
+}
+
+ClampCuttingPlanes clampAt(const Eigen::Vector3d& at, double yaw, int index) {
+  HarnessClamp c;
+  c.name = "c" + std::to_string(index);
+  c.body = Eigen::AlignedBox3d(Eigen::Vector3d(-0.018, -0.045, -0.045), Eigen::Vector3d(0.018, 0.045, 0.045));
+  c.bore_radius_m = 0.025;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = at;
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return clampCuttingPlanes(c, T, index);
+}
+
+// Surface points of a tube of radius r around `axis(s)`, s in [s0, s1], every `step` along it and
+// every 12 degrees around it; `skip(p)` drops points (inside another tube).
+template <class Axis, class Skip>
+void sampleTube(std::vector<Eigen::Vector3f>& out, std::vector<int>& tag, int id, Axis axis, double s0, double s1,
+                double r, Skip skip, std::mt19937_64& rng) {
+  std::normal_distribution<double> noise(0.0, 0.0005);
+  const double step = 0.005;
+  for (double s = s0; s <= s1; s += step) {
+    const Eigen::Vector3d c = axis(s);
+    const Eigen::Vector3d t = (axis(s + 1e-4) - axis(s - 1e-4)).normalized();
+    const Eigen::Vector3d e1 = t.unitOrthogonal(), e2 = t.cross(e1);
+    for (int k = 0; k < 30; ++k) {
+      const double a = 2 * kPi * k / 30.0;
+      const Eigen::Vector3d p = c + (r + noise(rng)) * (std::cos(a) * e1 + std::sin(a) * e2);
+      if (skip(p)) continue;
+      out.push_back(p.cast<float>());
+      tag.push_back(id);
+    }
+  }
+}
+
+TEST(RopeTracker, FollowsASaggingTubeFromClampToClampThroughACrossingOne) {
+  // Clamp 0 at the origin, clamp 1 at x = 1 facing it; the tube sags 15 cm between them and
+  // leaves both along their axes.
+  const std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0), clampAt({1, 0, 0}, kPi, 1)};
+  auto rope = [](double s) { return Eigen::Vector3d(s, 0, -0.15 * 0.5 * (1 - std::cos(2 * kPi * s))); };
+  const double r = 0.025, R = 0.04;
+  // A thicker tube along y through the sag, each tube's points inside the other hidden.
+  auto cross = [](double s) { return Eigen::Vector3d(0.5, s, -0.15); };
+  auto inCross = [&](const Eigen::Vector3d& p) { return std::hypot(p.x() - 0.5, p.z() + 0.15) < R; };
+  auto inRope = [&](const Eigen::Vector3d& p) {
+    double best = 1e9;
+    for (double s = 0.4; s <= 0.6; s += 0.001) best = std::min(best, (rope(s) - p).norm());
+    return best < r;
+  };
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int> tag;
+  std::mt19937_64 rng(5);
+  sampleTube(pts, tag, 0, rope, 0.02, 0.98, r, inCross, rng);
+  sampleTube(pts, tag, 1, cross, -0.4, 0.4, R, inRope, rng);
+
+  RopeTrackParams params;
+  params.noise_sigma_m = 0.0005;
+  RopeTracker tracker(pts, clamps, params);
+  tracker.trackFromClamps({r, r});
+  tracker.finish();
+  const auto& tracks = tracker.tracks();
+  ASSERT_GE(tracks.size(), 1u);
+  // The first track leaves clamp 0 through its upper surface and enters clamp 1 through its upper
+  // surface (its +x faces clamp 0); the lower surfaces hold nothing.
+  EXPECT_EQ(tracks[0].clamp, 0);
+  EXPECT_EQ(tracks[0].face, 1);
+  EXPECT_EQ(tracks[0].end, RopeTrack::End::kClamp);
+  EXPECT_EQ(tracks[0].end_clamp, 1);
+  EXPECT_EQ(tracks[0].end_face, 1);
+  EXPECT_NEAR(tracks[0].length_m, 1.05, 0.1);  // the arc length between the faces
+  for (const RopeTrack& t : tracks) {
+    EXPECT_NE(t.face, -1) << "track out of a surface with no harness, clamp " << t.clamp;
+    if (t.clamp == 1) EXPECT_EQ(t.end, RopeTrack::End::kTrack);  // runs back along track 0
+  }
+  // The centerline stays within half a radius of the tube axis.
+  for (const Eigen::Vector3d& c : tracks[0].centerline) {
+    double best = 1e9;
+    for (double s = 0.0; s <= 1.0; s += 0.0005) best = std::min(best, (rope(s) - c).norm());
+    EXPECT_LT(best, 0.5 * r) << c.transpose();
+  }
+  std::size_t rope_points = 0, rope_claimed = 0, cross_points = 0, cross_claimed = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const bool claimed = tracker.owner()[k] >= 0;
+    (tag[k] == 0 ? rope_points : cross_points) += 1;
+    (tag[k] == 0 ? rope_claimed : cross_claimed) += claimed ? 1 : 0;
+  }
+  EXPECT_GE(double(rope_claimed), 0.97 * double(rope_points));
+  EXPECT_LE(double(cross_claimed), 0.05 * double(cross_points));  // where the surfaces meet
+}
+
+TEST(RopeTracker, FreeStartFollowsTheTubeAndReleaseGivesPointsBack) {
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int> tag;
+  std::mt19937_64 rng(9);
+  auto line = [](double s) { return Eigen::Vector3d(s, 0.0, 0.0); };
+  sampleTube(pts, tag, 0, line, 0.0, 0.5, 0.02, [](const Eigen::Vector3d&) { return false; }, rng);
+  RopeTracker tracker(pts, {}, RopeTrackParams{});
+  const int id = tracker.trackFrom(Eigen::Vector3d(0.05, 0.02, 0.0), Eigen::Vector3d::UnitX(), 0.02);
+  ASSERT_EQ(id, 0);
+  tracker.finish();
+  EXPECT_EQ(tracker.tracks()[0].end, RopeTrack::End::kOpen);
+  EXPECT_GT(tracker.tracks()[0].points.size(), pts.size() * 8 / 10);  // from x = 0.05 on
+  tracker.release(id);
+  for (std::int32_t o : tracker.owner()) EXPECT_EQ(o, -1);
+  EXPECT_TRUE(tracker.tracks()[0].released);
+}
+
+}  // namespace
+}  // namespace twin

@@ -1,0 +1,333 @@
+// Harness segmentation (harness-reconstruction-from-tls, Sec. 4) against the virtual scanner's
+// truth at the true robot states: precision, recall and F1 per class point by point, every dynamic
+// harness on the clamps that hold it, every static one on its link (never split across a joint),
+// the same result with one thread, unknown ends without clamps, and the stage parameters.
+#include "reconstruction/harness_segmentation.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "test_paths.h"
+#include "twin/core/cell_config.h"
+#include "twin/core/clamp_model.h"
+#include "twin/core/error.h"
+#include "twin/core/point_io.h"
+#include "twin/core/robot_loader.h"
+
+namespace twin {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The demo robot with a static pack on the upper arm and a dynamic loop across the elbow, two
+// coarse stations (the packs of scenarios/demo touch each other, see the README).
+std::string smallCell() {
+  return R"(cell: seg_small
+seed: 7
+robots:
+  - name: r1
+    urdf: )" + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() + R"(
+    base: {xyz: [0.05, 0, 0], rpy_deg: [0, 0, 3]}
+truth:
+  r1:
+    joints_deg: {joint_a1: 10, joint_a2: -10, joint_a3: 15, joint_a4: 20, joint_a5: -30, joint_a6: 40}
+clamps:
+  - {name: c1, robot: r1, link: link_2, model: ring_clamp_50, pose: {xyz: [-0.209, -0.23, 0.95], rpy_deg: [0, -90, 0]}}
+  - {name: c2, robot: r1, link: link_3, model: ring_clamp_50, pose: {xyz: [0.30, 0.0, 0.285], rpy_deg: [0, 8.9, 0]}}
+harnesses:
+  - {name: arm, kind: static, robot: r1, link: link_2, radius_m: 0.025, route: [[0, -0.37, 0.3], [-0.03, -0.37, 0.9]]}
+  - {name: loop, kind: dynamic, from: c1, to: c2, length_m: 1.1, radius_m: 0.025}
+environment:
+  - {name: floor, box: {size: [6, 6, 0.02]}, pose: {xyz: [0, 0, -0.01]}}
+scanner_stations:
+  - {name: s1, pose: {xyz: [3.0, -2.0, 1.5]}, look_at: [0.3, 0, 1.2], azimuth_deg: [-35, 35], elevation_deg: [-35, 30], step_deg: 0.12}
+  - {name: s2, pose: {xyz: [-2.0, -2.2, 2.0]}, look_at: [0.3, 0, 1.2], azimuth_deg: [-35, 35], elevation_deg: [-40, 30], step_deg: 0.12}
+noise: {range_sigma_base_mm: 0.5, range_sigma_per_m_mm: 0.3}
+)";
+}
+
+struct TruthHarness {
+  std::string name, kind;
+  std::vector<std::string> parent_links, clamps;
+};
+
+struct Cell {
+  CellConfig cell;
+  PointCloud scan;    // the scanned points, labels removed
+  PointCloud truth;   // labels.ply
+  std::vector<RobotModel> models;
+  std::vector<PosedRobot> robots;
+  std::vector<HarnessClamp> clamps;
+  std::vector<TruthHarness> harnesses;  // by truth id
+};
+
+Cell synthesize(const fs::path& cell_yaml, const fs::path& dir) {
+  Cell c;
+  const fs::path out = dir / "synth";
+  const std::string cmd = test::twinBinary().string() + " -q synth " + cell_yaml.string() + " --out " + out.string() +
+                          " 2> " + (dir / "synth.err").string();
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << test::readFileBytes(dir / "synth.err");
+  c.cell = loadCellConfig(cell_yaml);
+  c.truth = readPointCloud(out / "truth/labels.ply");
+  c.scan = c.truth;
+  c.scan.label.clear();
+  c.scan.instance.clear();
+  const auto state = nlohmann::json::parse(test::readFileBytes(out / "truth/state.json"));
+  for (const auto& r : state.at("robots")) c.models.push_back(loadRobotModel(r.at("urdf").get<std::string>()));
+  for (std::size_t r = 0; r < c.models.size(); ++r) {
+    const auto& s = state.at("robots")[r];
+    Eigen::Matrix4d T;
+    for (int k = 0; k < 16; ++k) T(k / 4, k % 4) = s.at("T_world_base")[std::size_t(k)].get<double>();
+    PosedRobot p;
+    p.name = s.at("name").get<std::string>();
+    p.model = &c.models[r];
+    p.T_world_base = Eigen::Isometry3d(T);
+    const auto names = c.models[r].jointNames();
+    p.q.resize(c.models[r].dof());
+    for (int k = 0; k < c.models[r].dof(); ++k) p.q[k] = s.at("joints").at(names[std::size_t(k)]).at("rad").get<double>();
+    c.robots.push_back(p);
+  }
+  std::vector<fs::path> roots = {c.cell.folder};
+  for (const auto& r : defaultClampRoots()) roots.push_back(r);
+  for (const ClampConfig& k : c.cell.clamps) {
+    const ClampModel m = loadClampModel(k.model_file.empty() ? k.model : k.model_file.string(), roots);
+    const int r = c.cell.robotIndex(k.robot);
+    c.clamps.push_back(clampFromModel(k.name, r, c.models[std::size_t(r)].linkIndex(k.link), k.pose, m.mesh, m.bore_radius_m));
+  }
+  const auto harness = nlohmann::json::parse(test::readFileBytes(out / "truth/harness.json"));
+  for (const auto& h : harness.at("harnesses")) {
+    c.harnesses.push_back({h.at("name").get<std::string>(), h.at("kind").get<std::string>(),
+                           h.at("parent_links").get<std::vector<std::string>>(),
+                           h.at("clamps").get<std::vector<std::string>>()});
+  }
+  return c;
+}
+
+struct Scores {
+  double precision = 0, recall = 0, f1 = 0;
+  std::size_t truth = 0;
+};
+
+Scores score(const PointCloud& truth, const std::vector<std::int32_t>& found, PointLabel label) {
+  std::size_t tp = 0, fp = 0, fn = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const bool t = truth.label[i] == std::int32_t(label), f = found[i] == std::int32_t(label);
+    tp += t && f;
+    fp += !t && f;
+    fn += t && !f;
+  }
+  Scores s;
+  s.truth = tp + fn;
+  s.precision = tp + fp ? double(tp) / double(tp + fp) : 0;
+  s.recall = tp + fn ? double(tp) / double(tp + fn) : 0;
+  s.f1 = s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
+  return s;
+}
+
+// Every truth harness lands where it belongs: a dynamic one mostly in one dynamic segment held by
+// exactly its clamps; a static one only in static segments on its link.
+void expectHarnessesOnTheirClampsAndLinks(const Cell& c, const SegmentationResult& r) {
+  std::map<std::int32_t, const HarnessSegment*> by_id;
+  for (const HarnessSegment& s : r.segments) by_id[s.id] = &s;
+  for (std::size_t h = 0; h < c.harnesses.size(); ++h) {
+    const TruthHarness& th = c.harnesses[h];
+    const std::int32_t label = th.kind == "static" ? 2 : 3;
+    std::map<std::int32_t, std::size_t> in_segment;
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < c.truth.size(); ++i) {
+      if (c.truth.label[i] != label || c.truth.instance[i] != std::int32_t(h)) continue;
+      ++total;
+      if (r.label[i] == 2 || r.label[i] == 3) ++in_segment[r.instance[i]];
+    }
+    ASSERT_GT(total, 100u) << th.name;
+    if (th.kind == "dynamic") {
+      std::int32_t best = -1;
+      for (const auto& [id, n] : in_segment) {
+        if (best < 0 || n > in_segment[best]) best = id;
+      }
+      ASSERT_GE(best, 0) << th.name;
+      const HarnessSegment& s = *by_id.at(best);
+      EXPECT_EQ(s.kind, HarnessSegment::Kind::kDynamic) << th.name;
+      EXPECT_FALSE(s.unknown_ends) << th.name;
+      std::set<std::string> found, want(th.clamps.begin(), th.clamps.end());
+      for (int k : s.clamps) found.insert(c.clamps[std::size_t(k)].name);
+      EXPECT_EQ(found, want) << th.name;
+      EXPECT_GE(double(in_segment[best]), 0.95 * double(total)) << th.name;
+    } else {
+      for (const auto& [id, n] : in_segment) {
+        if (double(n) < 0.01 * double(total)) continue;
+        const HarnessSegment& s = *by_id.at(id);
+        EXPECT_EQ(s.kind, HarnessSegment::Kind::kStatic) << th.name << " in segment " << id;
+        EXPECT_EQ(c.models[std::size_t(s.robot)].links[std::size_t(s.link)].name, th.parent_links.at(0))
+            << th.name << " in segment " << id;
+      }
+    }
+  }
+}
+
+void expectAccurate(const Cell& c, const SegmentationResult& r, const std::string& name) {
+  ASSERT_EQ(r.label.size(), c.truth.size());
+  ASSERT_EQ(r.instance.size(), c.truth.size());
+  for (const PointLabel l : {PointLabel::kStaticHarness, PointLabel::kDynamicHarness}) {
+    const Scores s = score(c.truth, r.label, l);
+    std::printf("[%s] %s: precision %.4f recall %.4f F1 %.4f of %zu points\n", name.c_str(), toString(l), s.precision,
+                s.recall, s.f1, s.truth);
+    ASSERT_GT(s.truth, 500u);
+    EXPECT_GE(s.f1, 0.98) << name << " " << toString(l);
+  }
+  const Scores link = score(c.truth, r.label, PointLabel::kLink);
+  EXPECT_GE(link.f1, 0.99) << name;
+  const SegmentationDiagnostics& d = r.diagnostics;
+  std::printf("[%s] %zu points, %zu candidates, %zu components, sigma %.2f mm, spacing %.1f mm, %.3f s (nearest link "
+              "%.3f s)\n",
+              name.c_str(), d.points, d.candidate_points, d.components, d.noise_sigma_m[0] * 1e3,
+              d.point_spacing_m * 1e3, d.total_s, d.nearest_link_s);
+  expectHarnessesOnTheirClampsAndLinks(c, r);
+}
+
+class SmallCell : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "twin_tests" / ("segmentation_small." + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "cell.yaml") << smallCell();
+    cell_ = new Cell(synthesize(dir_ / "cell.yaml", dir_));
+  }
+  static void TearDownTestSuite() {
+    delete cell_;
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  static fs::path dir_;
+  static Cell* cell_;
+};
+fs::path SmallCell::dir_;
+Cell* SmallCell::cell_ = nullptr;
+
+TEST_F(SmallCell, StaticAndDynamicHarnessesAgainstTheTruthAndAnyThreadCount) {
+  const Cell& c = *cell_;
+  const SegmentationResult r = segmentHarnesses(c.scan, c.robots, c.clamps);
+  expectAccurate(c, r, "small");
+  // Link instances name the link (robot * 1000 + link), as the truth does, for nearly all.
+  std::size_t agree = 0, links = 0;
+  for (std::size_t i = 0; i < c.truth.size(); ++i) {
+    if (c.truth.label[i] != 1 || r.label[i] != 1) continue;
+    ++links;
+    agree += r.instance[i] == c.truth.instance[i];
+  }
+  EXPECT_GE(double(agree), 0.99 * double(links));
+  // Every moving joint of the robot has a plane; the clamps have theirs.
+  EXPECT_EQ(r.joint_planes.size(), 6u);
+  ASSERT_EQ(r.clamp_planes.size(), 2u);
+
+  SegmentationResult one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = segmentHarnesses(c.scan, c.robots, c.clamps);
+  }
+  EXPECT_EQ(one.label, r.label);
+  EXPECT_EQ(one.instance, r.instance);
+  ASSERT_EQ(one.segments.size(), r.segments.size());
+  for (std::size_t k = 0; k < r.segments.size(); ++k) {
+    EXPECT_EQ(one.segments[k].points, r.segments[k].points);
+    EXPECT_EQ(one.segments[k].clamps, r.segments[k].clamps);
+  }
+}
+
+TEST_F(SmallCell, WithoutClampsAHangingHarnessHasUnknownEnds) {
+  const Cell& c = *cell_;
+  // The loop drapes over the arm: with no clamps to bound it, only a lower deflection threshold
+  // tells that it hangs free.
+  SegmentationParams p;
+  p.deflection_threshold_m = 0.06;
+  const SegmentationResult r = segmentHarnesses(c.scan, c.robots, {}, p);
+  std::map<std::int32_t, std::size_t> loop_in;
+  for (std::size_t i = 0; i < c.truth.size(); ++i) {
+    if (c.truth.label[i] == 3 && r.label[i] == 3) ++loop_in[r.instance[i]];
+  }
+  ASSERT_FALSE(loop_in.empty());
+  for (const auto& [id, n] : loop_in) {
+    const HarnessSegment& s = r.segments.at(std::size_t(id));
+    EXPECT_EQ(s.id, id);
+    EXPECT_EQ(s.kind, HarnessSegment::Kind::kDynamic);
+    EXPECT_TRUE(s.unknown_ends);
+    EXPECT_TRUE(s.clamps.empty());
+  }
+  EXPECT_TRUE(r.clamp_planes.empty());
+}
+
+TEST(HarnessSegmentation, Kr210AtTrueState) {
+  const fs::path dir = test::scratchDir();
+  const Cell c = synthesize(test::sourceDir() / "scenarios/kr210/cell.yaml", dir);
+  const SegmentationResult r = segmentHarnesses(c.scan, c.robots, c.clamps);
+  expectAccurate(c, r, "kr210");
+}
+
+TEST(HarnessSegmentation, RefusesInconsistentInput) {
+  RobotModel m;
+  m.links.resize(1);
+  m.root_link = 0;
+  PosedRobot p{"r", &m, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(2)};
+  EXPECT_THROW(segmentHarnesses(PointCloud{}, {p}, {}), InternalError);  // q of the wrong size
+  p.q.resize(0);
+  HarnessClamp c;
+  c.robot = 0;
+  c.link = 5;
+  EXPECT_THROW(segmentHarnesses(PointCloud{}, {p}, {c}), InternalError);
+  // An empty cloud is nothing to segment, not an error.
+  const SegmentationResult r = segmentHarnesses(PointCloud{}, {p}, {});
+  EXPECT_TRUE(r.label.empty());
+  EXPECT_TRUE(r.segments.empty());
+}
+
+// ---- parameters from the cell YAML -----------------------------------------------------------
+
+CellConfig cellWithStage(const std::string& stage) {
+  const std::string yaml = "cell: t\nrobots:\n  - name: r1\n    urdf: robot.urdf\nstages:\n  segmentation: " + stage + "\n";
+  return parseCellConfig(yaml, "/tmp/cell.yaml");
+}
+
+TEST(SegmentationParams, DefaultsFollowFromTheHarnessDiameter) {
+  const SegmentationParams p = segmentationParamsFrom(cellWithStage("{}").stage("segmentation"));
+  EXPECT_DOUBLE_EQ(p.harness_diameter_min_m, 0.03);
+  EXPECT_DOUBLE_EQ(p.harness_diameter_max_m, 0.10);
+  EXPECT_DOUBLE_EQ(p.deflection_threshold_m, 0.0);  // derived: 1.5 * d_max
+  EXPECT_DOUBLE_EQ(p.link_distance_max_m, 0.03);    // Sec. 3
+}
+
+TEST(SegmentationParams, OverridesAreRead) {
+  const SegmentationParams p = segmentationParamsFrom(
+      cellWithStage("{harness_diameter_max_m: 0.08, deflection_threshold_m: 0.2, noise_min_points: 25}").stage("segmentation"));
+  EXPECT_DOUBLE_EQ(p.harness_diameter_max_m, 0.08);
+  EXPECT_DOUBLE_EQ(p.deflection_threshold_m, 0.2);
+  EXPECT_EQ(p.noise_min_points, 25);
+}
+
+TEST(SegmentationParams, BadKeysAndValuesNameTheirLine) {
+  auto expectError = [](const std::string& stage, const std::string& needle) {
+    try {
+      segmentationParamsFrom(cellWithStage(stage).stage("segmentation"));
+      ADD_FAILURE() << "accepted " << stage;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("line 6"), std::string::npos) << what;
+      EXPECT_NE(what.find(needle), std::string::npos) << what;
+    }
+  };
+  expectError("{link_distance: 0.03}", "link_distance");
+  expectError("{deflection_quantile: 1.5}", "quantile");
+  expectError("{bridge_radius_m: -1}", ">= 0");
+  expectError("{harness_diameter_min_m: 0.2}", "harness_diameter_min_m <= harness_diameter_max_m");
+  expectError("{noise_min_points: -3}", ">= 0");
+}
+
+}  // namespace
+}  // namespace twin
