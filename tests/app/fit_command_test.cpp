@@ -134,26 +134,24 @@ void expectBadInput(const TwinRun& r, const std::string& pattern, const fs::path
   EXPECT_FALSE(fs::exists(out / "candidates.ply"));
 }
 
-// One small synthesized cell shared by the bad-input cases (synthesized once).
-const fs::path& smallCell() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / "twin_tests" / "FitCommandBadInput";
-    fs::remove_all(d);
-    fs::create_directories(d);
-    std::string yaml = test::readFileBytes(writeCell(d, "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
-                                                     "joints_deg: {joint_a1: 0, joint_a2: -30, joint_a3: 30, joint_a4: 0, joint_a5: 20, joint_a6: 0}"));
-    for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.16", "step_deg: 0.5");
-    std::ofstream(d / "cell.yaml") << yaml;
-    const TwinRun r = runTwin("synth " + (d / "cell.yaml").string() + " --out " + (d / "synth").string(), d);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return d / "synth";
-  }();
-  return dir;
+// A small synthesized cell in the test's own folder (ctest runs every test in its own process, in
+// parallel, so nothing is shared between them), and a variant of its cell file.
+fs::path smallCell(const fs::path& dir) {
+  const fs::path d = dir / "small";
+  fs::create_directories(d);
+  std::string yaml = test::readFileBytes(writeCell(d, "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
+                                                   "joints_deg: {joint_a1: 0, joint_a2: -30, joint_a3: 30, joint_a4: 0, joint_a5: 20, joint_a6: 0}"));
+  for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.16", "step_deg: 0.5");
+  std::ofstream(d / "cell.yaml") << yaml;
+  const TwinRun r = runTwin("synth " + (d / "cell.yaml").string() + " --out " + (d / "synth").string(), d);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return d / "synth";
 }
 
 fs::path variant(const fs::path& dir, const std::string& from, const std::string& to) {
-  const std::string yaml = replaceOnce(test::readFileBytes(smallCell() / "cell.yaml"), from, to);
-  const fs::path cell = smallCell() / ("variant_" + dir.filename().string() + ".yaml");
+  const fs::path synth = smallCell(dir);
+  const std::string yaml = replaceOnce(test::readFileBytes(synth / "cell.yaml"), from, to);
+  const fs::path cell = synth / "variant_cell.yaml";
   std::ofstream(cell) << yaml;
   return cell;
 }
@@ -183,7 +181,11 @@ TEST(FitCommand, UrdfWithAMissingMeshIsBadInput) {
     if (e.is_directory()) fs::create_directories(robot_dir / rel);
     else if (rel.filename() != "link_3.stl") fs::copy_file(e.path(), robot_dir / rel);
   }
-  const fs::path cell = variant(dir, (src / "ht_r6.urdf").string(), (robot_dir / "ht_r6.urdf").string());
+  const fs::path synth = smallCell(dir);
+  const std::string yaml = std::regex_replace(test::readFileBytes(synth / "cell.yaml"), std::regex("urdf: [^\n]*"),
+                                              "urdf: " + (robot_dir / "ht_r6.urdf").string());
+  const fs::path cell = synth / "variant_cell.yaml";
+  std::ofstream(cell) << yaml;
   const TwinRun r = runTwin("fit " + cell.string() + " --out " + (dir / "run").string(), dir);
   expectBadInput(r, "variant_.*\\.yaml.*line [0-9]+.*robots\\.r1\\.urdf.*link_3", dir / "run");
 }
