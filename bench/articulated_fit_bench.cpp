@@ -147,8 +147,7 @@ void benchCell(const fs::path& dir) {
 
   // From our coarse candidate: rebuild it (coarse search alone) and time GICP from there.
   twin::DistanceFieldParams dfp;
-  std::vector<Eigen::Vector3f> coarse;
-  for (std::size_t i : twin::voxelSubsample(near, 0.01)) coarse.push_back(near[i]);
+  const std::vector<Eigen::Vector3f>& coarse = thin;  // the same 1 cm thinning as the fit's coarse stage
   Eigen::AlignedBox3d box;
   for (const auto& p : coarse) box.extend(p.cast<double>());
   box.extend(box.min() - Eigen::Vector3d::Constant(0.1));
