@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "twin/core/error.h"
+#include "twin/core/internal/stl_ascii_check.h"
 
 namespace twin {
 namespace fs = std::filesystem;
@@ -146,13 +147,13 @@ void checkStl(const fs::path& file, const std::string& data) {
       }
       return;
     }
-    if (looksLikeAsciiStl(data)) return;
+    if (looksLikeAsciiStl(data)) return internal::checkAsciiStl(file, data);
     throw InputError(file.string(), "byte 80", "binary STL size",
                      "84 + 50 * " + std::to_string(n) + " = " + std::to_string(84 + 50 * n) +
                          " bytes for the " + std::to_string(n) + " triangles in the header",
                      std::to_string(data.size()) + " bytes");
   }
-  if (looksLikeAsciiStl(data)) return;
+  if (looksLikeAsciiStl(data)) return internal::checkAsciiStl(file, data);
   throw InputError(file.string(), "byte 0", "STL", "an ASCII 'solid' or a binary STL of >= 84 bytes",
                    std::to_string(data.size()) + " bytes of binary data");
 }
@@ -187,15 +188,16 @@ void checkObj(const fs::path& file, const std::string& data) {
   std::vector<Line> lines;
   {
     long number = 0;
-    std::size_t pos = 0;
+    std::size_t pos = data.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a UTF-8 BOM is no content
     bool continued = false;
     while (pos < data.size()) {
-      std::size_t end = data.find('\n', pos);
+      // \n, \r\n and \r-only line ends (assimp splits lines at either): with \n only, a file
+      // with \r endings would be one line whose faces escaped these checks.
+      std::size_t end = data.find_first_of("\r\n", pos);
       if (end == std::string::npos) end = data.size();
       std::string text = data.substr(pos, end - pos);
       ++number;
-      pos = end + 1;
-      if (!text.empty() && text.back() == '\r') text.pop_back();
+      pos = end + (data.compare(end, 2, "\r\n") == 0 ? 2 : 1);
       const std::size_t hash = text.find('#');
       if (hash != std::string::npos) text.resize(hash);
       const bool cont = !text.empty() && text.back() == '\\';
@@ -479,7 +481,7 @@ MeshImportResult importMesh(const fs::path& file, const MeshImportOptions& optio
     const double unit = colladaUnit(file, data);
     result.unit_scale = options.apply_collada_unit ? unit : 1.0;
   }
-  if (data.empty()) throw InputError(file.string(), "", "mesh file", "mesh data", "an empty file");
+  if (data.empty()) throw InputError(file.string(), "byte 0", "mesh file", "mesh data", "an empty file");
 
   Assimp::Importer importer;
   // Only the importer of this format stays registered: assimp would otherwise fall back to other
@@ -497,8 +499,11 @@ MeshImportResult importMesh(const fs::path& file, const MeshImportOptions& optio
   }
   // Keep <up_axis> out (URDF origins already compensate); the unit stays in the root transform.
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
-  const aiScene* scene =
-      importer.ReadFileFromMemory(data.data(), data.size(), aiProcess_Triangulate, extensionHint(format));
+  // assimp 5.2.5's OBJ parser takes a UTF-8 BOM for part of the first keyword (and so loses the
+  // first vertex): it gets the text after it, as checkObj reads it.
+  const std::size_t skip = format == ImportFormat::kObj && data.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  const aiScene* scene = importer.ReadFileFromMemory(data.data() + skip, data.size() - skip, aiProcess_Triangulate,
+                                                     extensionHint(format));
   if (!scene || !scene->mRootNode) {
     throw InputError(file.string(), "", "mesh file", "a readable mesh",
                      std::string("assimp: ") + importer.GetErrorString());
@@ -515,7 +520,9 @@ MeshImportResult importMesh(const fs::path& file, const MeshImportOptions& optio
   }
   Mesh mesh = collectScene(file, *scene, after, before, options.join_identical_vertices);
   if (mesh.triangles.empty()) {
-    throw InputError(file.string(), "", "triangles", "at least one triangle", "none");
+    // The place is the whole file: its end was reached without a triangle.
+    throw InputError(file.string(), "byte " + std::to_string(data.size()) + " (end of file)", "triangles",
+                     "at least one triangle", "none (only points, lines or nothing)");
   }
   validateMesh(mesh, file.string());
   if (options.drop_degenerate_triangles) {
@@ -528,8 +535,10 @@ MeshImportResult importMesh(const fs::path& file, const MeshImportOptions& optio
     }
     if (result.degenerate_dropped > 0) dropTriangles(mesh, drop);
     if (mesh.triangles.empty()) {
-      throw InputError(file.string(), "", "triangles", "at least one triangle of non-zero area",
-                       std::to_string(result.degenerate_dropped) + " zero-area triangles only");
+      const std::size_t n = result.degenerate_dropped;
+      throw InputError(file.string(), n == 1 ? "triangle 0" : "triangles 0-" + std::to_string(n - 1),
+                       "triangles", "at least one triangle of non-zero area",
+                       std::to_string(n) + " zero-area triangles only (collinear or repeated vertices)");
     }
   }
   result.mesh = std::move(mesh);

@@ -58,7 +58,10 @@ class PcdDecoder final : public PointDecoder {
   std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) override {
     const std::size_t n = std::size_t(std::min<std::uint64_t>(left_, max_points));
     chunk_first_ = next_;
-    if (n == 0) return 0;
+    if (n == 0) {
+      checkNothingAfterLastPoint();
+      return 0;
+    }
     out.resize(first + n, info_.attributes);
     if (header_.data == PcdData::kAscii) {
       decodeAscii(out, first, n);
@@ -186,6 +189,35 @@ class PcdDecoder final : public PointDecoder {
     }
   }
 
+  // POINTS smaller than the data (a count patched wrongly, files concatenated): nothing but blank
+  // space may follow the points (PCL writes the data to the last byte).
+  void checkNothingAfterLastPoint() {
+    if (trailing_checked_) return;
+    trailing_checked_ = true;
+    const std::string declared = std::to_string(header_.points) + " points as POINTS (" +
+                                 lineRef(long(header_.points_line ? header_.points_line : header_.lines)) +
+                                 ") declares";
+    if (header_.data == PcdData::kAscii) {
+      std::string_view line;
+      while (lines_.next(line)) {
+        if (!trimBlank(line).empty()) {
+          fail(lineRef(long(lines_.lineNumber())), "point data", "the end of the file after the " + declared,
+               "more data: " + quote(trimBlank(line), 30));
+        }
+      }
+      return;
+    }
+    constexpr std::size_t kMaxTrailingBlanks = 64;  // a stray line end some writers append
+    const std::uint64_t start = source_.offset();
+    const std::uint64_t extra = source_.remaining();
+    if (extra == 0) return;
+    const std::string_view tail = source_.peek(std::size_t(std::min<std::uint64_t>(extra, kMaxTrailingBlanks)));
+    if (extra > kMaxTrailingBlanks || tail.find_first_not_of(" \t\r\n") != std::string_view::npos) {
+      fail("byte " + std::to_string(start), "point data", "the end of the file after the " + declared,
+           std::to_string(extra) + " more bytes");
+    }
+  }
+
   void decompress() {
     const std::string where = "byte " + std::to_string(header_.data_offset);
     std::string_view head = source_.peek(8);
@@ -285,6 +317,7 @@ class PcdDecoder final : public PointDecoder {
   std::vector<std::uint64_t> chunk_lines_;
   std::vector<std::string_view> tokens_;
   std::vector<char> unpacked_;
+  bool trailing_checked_ = false;
 };
 
 }  // namespace

@@ -40,7 +40,10 @@ class PlyDecoder final : public PointDecoder {
   std::size_t decode(PointCloud& out, std::size_t first, std::size_t max_points) override {
     const std::size_t n = std::size_t(std::min<std::uint64_t>(left_, max_points));
     chunk_first_ = next_;
-    if (n == 0) return 0;
+    if (n == 0) {
+      checkNothingAfterLastVertex();
+      return 0;
+    }
     out.resize(first + n, info_.attributes);
     if (header_.encoding == PlyEncoding::kAscii) {
       decodeAscii(out, first, n);
@@ -218,6 +221,41 @@ class PlyDecoder final : public PointDecoder {
     }
   }
 
+  // A header that declares fewer vertices than the file holds (a writer that patched the count
+  // wrongly, two files concatenated): when the vertex element is the last one, nothing but blank
+  // space may follow its data. Elements after the vertex element are not parsed, so their data
+  // cannot be told from extra vertices and is left alone.
+  void checkNothingAfterLastVertex() {
+    if (trailing_checked_ || vertex_index_ + 1 != header_.elements.size()) return;
+    trailing_checked_ = true;
+    const std::string declared = std::to_string(vertex_->count) + " vertices as the header (" +
+                                 lineRef(long(vertex_->line)) + ") declares";
+    if (header_.encoding == PlyEncoding::kAscii) {
+      std::string_view line;
+      while (lines_.next(line)) {
+        if (!trimBlank(line).empty()) {
+          fail(lineRef(long(lines_.lineNumber())), "vertex data", "the end of the file after the " + declared,
+               "more data: " + quote(trimBlank(line), 30));
+        }
+      }
+      return;
+    }
+    constexpr std::size_t kMaxTrailingBlanks = 64;  // a stray line end some writers append
+    const std::uint64_t start = source_.offset();
+    const std::uint64_t extra = source_.remaining();
+    if (extra == 0) return;
+    const std::string_view tail = source_.peek(std::size_t(std::min<std::uint64_t>(extra, kMaxTrailingBlanks)));
+    const bool blank = extra <= kMaxTrailingBlanks &&
+                       tail.find_first_not_of(" \t\r\n") == std::string_view::npos;
+    if (!blank) {
+      fail("byte " + std::to_string(start), "vertex data", "the end of the file after the " + declared,
+           std::to_string(extra) + " more bytes" +
+               (layout_.fixed ? " (" + std::to_string(extra / layout_.stride) + " whole vertices of " +
+                                    std::to_string(layout_.stride) + " bytes)"
+                              : std::string()));
+    }
+  }
+
   void report(const BadValue& bad, std::size_t chunk_index) const {
     fail(placeOf(chunk_index), pointFieldName(bad.field), bad.expected, bad.found);
   }
@@ -262,7 +300,11 @@ class PlyDecoder final : public PointDecoder {
       std::size_t t = 0;
       const auto& props = vertex_->properties;
       for (std::size_t p = 0; p < props.size(); ++p) {
-        if (t >= tokens_.size()) break;
+        if (t >= tokens_.size()) {
+          // A short line must not leave the missing properties at 0.
+          fail(placeOf(i), "vertex", "the values of the " + std::to_string(props.size()) + " properties",
+               std::to_string(tokens_.size()) + " values (no " + props[p].name + ")");
+        }
         if (props[p].is_list) {
           std::uint64_t count = 0;
           if (parseNumber(tokens_[t], count) != ParseStatus::kOk) {
@@ -300,6 +342,7 @@ class PlyDecoder final : public PointDecoder {
   std::vector<std::uint64_t> chunk_lines_, chunk_offsets_;
   std::vector<char> staging_;
   std::vector<std::string_view> tokens_;
+  bool trailing_checked_ = false;
 };
 
 }  // namespace

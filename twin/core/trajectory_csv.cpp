@@ -19,18 +19,21 @@ struct CsvLine {
   std::string_view text;  // comment removed, blanks trimmed, non-empty
 };
 
-// Content lines of the file with their numbers: '\n' or "\r\n" endings, '#' comments removed.
+// Content lines of the file with their numbers: '\n', "\r\n" or '\r'-only endings (spreadsheets
+// on old Macs write those), '#' comments removed, a UTF-8 byte order mark (spreadsheets' "CSV UTF-8")
+// skipped.
 std::vector<CsvLine> contentLines(const std::string& text, long& line_count) {
   std::vector<CsvLine> lines;
   std::string_view rest(text);
+  if (rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);
   long& number = line_count;
   number = 0;
   while (!rest.empty()) {
     ++number;
-    const std::size_t end = rest.find('\n');
+    const std::size_t end = rest.find_first_of("\r\n");
     std::string_view line = rest.substr(0, end);
-    rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::size_t ending = end == std::string_view::npos ? 0 : rest.substr(end, 2) == "\r\n" ? 2 : 1;
+    rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + ending);
     const std::size_t hash = line.find('#');
     if (hash != std::string_view::npos) line = line.substr(0, hash);
     line = internal::trimBlanks(line);

@@ -51,8 +51,7 @@ class XyzDecoder final : public PointDecoder {
     if (!nextDataLine()) return;  // an empty file is an empty cloud
     comma_ = line_.find(',') != std::string_view::npos;
     split();
-    if (!tokens_.empty() && !tokens_[0].empty() && (std::isalpha((unsigned char)tokens_[0][0]) ||
-                                                     tokens_[0].substr(0, 2) == "//")) {
+    if (isHeaderLine()) {
       readHeaderLine();
       if (!nextDataLine()) {
         setAttributes();
@@ -107,6 +106,16 @@ class XyzDecoder final : public PointDecoder {
   [[noreturn]] void fail(const std::string& where, const std::string& field,
                          const std::string& expected, const std::string& found) const {
     throw InputError(file_, where, field, expected, found);
+  }
+
+  // Column names start with a letter or "//"; "nan" and "inf" do too but are numbers (an all-NaN
+  // first point, as PCL exports invalid points, must not be read as a header).
+  bool isHeaderLine() const {
+    if (tokens_.empty() || tokens_[0].empty()) return false;
+    if (tokens_[0].substr(0, 2) == "//") return true;
+    double v;
+    return std::isalpha(static_cast<unsigned char>(tokens_[0][0])) &&
+           parseNumber(tokens_[0], v) != ParseStatus::kOk;
   }
 
   bool nextDataLine() {

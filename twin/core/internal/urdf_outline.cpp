@@ -82,7 +82,7 @@ class Checker {
         for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
         const bool non_finite =
             lower.find("inf") != std::string::npos || lower.find("nan") != std::string::npos;
-        fail(el, attr, "finite " + expected_count,
+        fail(el, attr, count == 1 ? std::string("a finite number") : "finite " + expected_count,
              internal::quoted(value) + (non_finite ? " (not finite)" : " (not a decimal number within double range)"));
       }
       pos = value.find_first_not_of(kBlanks, end);

@@ -1,5 +1,6 @@
 #include "twin/core/internal/yaml_util.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -124,9 +125,21 @@ ConfigNode convert(const YAML::Node& node, const std::string& file, const std::s
   return out;
 }
 
+// YAML 1.2 (section 5.4) takes CR LF, LF and a lone CR as line breaks; yaml-cpp 0.7 knows only the
+// first two and reads a CR-only file as one line. A lone CR becomes LF, so that lines (and the
+// numbers in messages) are the file's.
+std::string withLineFeeds(const std::string& text) {
+  std::string out = text;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i] == '\r' && (i + 1 == out.size() || out[i + 1] != '\n')) out[i] = '\n';
+  }
+  return out;
+}
+
 }  // namespace
 
-ConfigNode parseYamlToConfigNode(const std::string& text, const std::string& name_for_errors) {
+ConfigNode parseYamlToConfigNode(const std::string& raw_text, const std::string& name_for_errors) {
+  const std::string text = raw_text.find('\r') == std::string::npos ? raw_text : withLineFeeds(raw_text);
   // yaml-cpp 0.7's LoadAll loops forever, adding empty documents, on a stray ',' where a document
   // should start (found by fuzzing): count the documents with the event parser, stopping at two.
   std::vector<YAML::Node> docs;
@@ -141,6 +154,11 @@ ConfigNode parseYamlToConfigNode(const std::string& text, const std::string& nam
                        "a single YAML document", "a second document");
     }
     if (counter.documents == 1) docs.push_back(YAML::Load(text));
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's guard (2000 levels) reports itself as "bad file".
+    throw InputError(name_for_errors, lineRef(lineOf(e.mark, 1)), "YAML",
+                     "at most " + std::to_string(kMaxDepth) + " levels of nesting",
+                     "more than " + std::to_string(e.depth() - 1) + " levels");
   } catch (const YAML::Exception& e) {
     throw InputError(name_for_errors, lineRef(lineOf(e.mark, 1)), "YAML", "well-formed YAML",
                      e.msg);

@@ -1,0 +1,2 @@
+cell: wrong_types
+robots: robot_one_joint.urdf

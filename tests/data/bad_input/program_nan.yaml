@@ -1,0 +1,3 @@
+program: nan_target
+steps:
+  - ptp: {j1: .nan}

@@ -1,0 +1,4 @@
+program: unknown_joint
+steps:
+  - ptp: {j1: 10}
+  - ptp: {j7: 10}

@@ -1,0 +1,17 @@
+<robot name="cycle">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="j1" type="fixed">
+    <parent link="a"/>
+    <child link="b"/>
+  </joint>
+  <joint name="j2" type="fixed">
+    <parent link="c"/>
+    <child link="a"/>
+  </joint>
+  <joint name="j3" type="fixed">
+    <parent link="b"/>
+    <child link="c"/>
+  </joint>
+</robot>

@@ -1,0 +1,9 @@
+<robot name="missing_limit">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j1" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>
