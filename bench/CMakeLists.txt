@@ -36,3 +36,6 @@ target_compile_definitions(articulated_fit_bench PRIVATE ${PCL_DEFINITIONS})
 
 # Harness segmentation: time of each step and candidate points per second on synthesized cells.
 twin_add_bench(harness_segmentation_bench harness_segmentation_bench.cpp LIBS twin_reconstruction twin_core)
+
+# Colored ICP against plain point-to-plane ICP: time and pose error side by side (flat board; optional board scene).
+twin_add_bench(colored_icp_bench colored_icp_bench.cpp LIBS twin_reconstruction twin_core nlohmann_json::nlohmann_json)

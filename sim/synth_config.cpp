@@ -220,12 +220,88 @@ HarnessSpec readHarness(const ConfigNode& n, const CellConfig& cell) {
       }
     }
   } else {
-    throw n.at("kind").error("static or dynamic", kind);
+    throw n.at("kind").error("static, dynamic or cable", kind);
   }
   return h;
 }
 
-ScannerStation readStation(const ConfigNode& n) {
+// A cable on an assembly board (kind: cable, see synth_config.h): a route of x, y waypoints at
+// board_z, connectors at both ends.
+BoardCableSpec readBoardCable(const ConfigNode& n) {
+  n.checkKnownKeys({"name", "kind", "radius_m", "board_z", "route", "material", "connector"});
+  BoardCableSpec c;
+  c.name = n.at("name").asString();
+  c.line = n.line;
+  c.radius_m = readRadius(n.at("radius_m"));
+  c.board_z = n.at("board_z").asDouble();
+  c.material = readMaterial(n.find("material"), c.material);
+  const ConfigNode& route = n.at("route");
+  route.requireSequence();
+  for (const ConfigNode& p : route.items) {
+    const std::vector<double> xy = p.asDoubles(2);
+    c.route.emplace_back(xy[0], xy[1]);
+    if (c.route.size() > 1 && (c.route.back() - c.route[c.route.size() - 2]).norm() < 1e-4) {
+      throw p.error("waypoints at least 0.1 mm apart", "a repeated waypoint");
+    }
+  }
+  if (c.route.size() < 2) throw route.error("a route of at least 2 waypoints", std::to_string(c.route.size()));
+  if (const ConfigNode* con = n.find("connector")) {
+    con->requireMap();
+    con->checkKnownKeys({"size", "color"});
+    if (const ConfigNode* size = con->find("size")) {
+      c.connector_size = size->asVector3();
+      if ((c.connector_size.array() < 0).any() || (c.connector_size.x() > 0 && c.connector_size.z() <= 2 * c.radius_m)) {
+        throw size->error("non-negative sizes (0 length: no connector), a height above the cable", "another size");
+      }
+    }
+    if (const ConfigNode* col = con->find("color")) {
+      const std::vector<double> rgb = col->asDoubles(3);
+      for (int k = 0; k < 3; ++k) {
+        if (rgb[k] < 0 || rgb[k] > 255) throw col->error("colour components 0..255", std::to_string(rgb[k]));
+        c.connector_color[std::size_t(k)] = std::uint8_t(std::lround(rgb[k]));
+      }
+    }
+  }
+  return c;
+}
+
+// scanner: {kind: stereo_depth, ...} (synth_config.h).
+BeforeAfterCamera readStereoCamera(const ConfigNode& n) {
+  n.requireMap();
+  n.checkKnownKeys({"kind", "image", "horizontal_fov_deg", "depth_range_m", "baseline_mm", "disparity_sigma_px",
+                    "native_width", "flying_pixel_probability", "color_sigma", "ambient", "pose_change"});
+  const std::string kind = n.at("kind").asString();
+  if (kind != "stereo_depth") throw n.at("kind").error("stereo_depth (laser scanners need no scanner: section)", kind);
+  BeforeAfterCamera cam;
+  cam.line = n.line;
+  StereoDepthCameraModel& m = cam.model;
+  if (const ConfigNode* image = n.find("image")) {
+    const std::vector<double> wh = image->asDoubles(2);
+    if (!(wh[0] >= 16 && wh[0] <= 4096 && wh[1] >= 16 && wh[1] <= 4096 && wh[0] == std::floor(wh[0]) &&
+          wh[1] == std::floor(wh[1]))) {
+      throw image->error("whole pixel counts 16..4096", "another size");
+    }
+    m.width = std::int32_t(wh[0]);
+    m.height = std::int32_t(wh[1]);
+  }
+  if (const ConfigNode* f = n.find("horizontal_fov_deg")) m.horizontal_fov_deg = positive(*f, 5, 160, "a field of view (deg)");
+  if (const ConfigNode* r = n.find("depth_range_m")) {
+    const std::vector<double> v = r->asDoubles(2);
+    if (!(v[0] > 0 && v[1] > v[0] && v[1] <= 20)) throw r->error("[min, max] with 0 < min < max <= 20 m", "another range");
+    m.min_depth_m = v[0];
+    m.max_depth_m = v[1];
+  }
+  if (const ConfigNode* b = n.find("baseline_mm")) m.baseline_m = positive(*b, 1, 1000, "a baseline (mm)") * 1e-3;
+  if (const ConfigNode* d = n.find("disparity_sigma_px")) m.disparity_sigma_px = positive(*d, 0, 10, "a disparity noise (px)");
+  if (const ConfigNode* w = n.find("native_width")) m.native_width = std::int32_t(positive(*w, 16, 8192, "a pixel count"));
+  if (const ConfigNode* p = n.find("flying_pixel_probability")) m.flying_pixel_probability = positive(*p, 0, 1, "a probability");
+  if (const ConfigNode* c = n.find("color_sigma")) m.color_sigma = positive(*c, 0, 50, "a colour noise (8-bit levels)");
+  if (const ConfigNode* a = n.find("ambient")) m.ambient = positive(*a, 0, 1, "an ambient share");
+  if (const ConfigNode* pc = n.find("pose_change")) cam.pose_change = readPose(*pc);
+  return cam;
+}
+
+ScannerStation readStation(const ConfigNode& n, std::optional<Eigen::Vector3d>& out_look_at) {
   n.requireMap();
   n.checkKnownKeys({"name", "pose", "look_at", "azimuth_deg", "elevation_deg", "step_deg", "min_range_m", "max_range_m"});
   ScannerStation s;
@@ -233,6 +309,7 @@ ScannerStation readStation(const ConfigNode& n) {
   s.T_world_scanner = readPose(n.at("pose"));
   if (const ConfigNode* look = n.find("look_at")) {
     // Azimuth 0 faces the target; the scanner stands upright (TLS are levelled).
+    out_look_at = look->asVector3();
     const Eigen::Vector3d d = look->asVector3() - s.T_world_scanner.translation();
     if (d.head<2>().norm() < 1e-6) throw look->error("a target not straight above or below", "one");
     const Eigen::Vector3d t = s.T_world_scanner.translation();
@@ -294,21 +371,36 @@ SynthConfig readSynthConfig(const CellConfig& cell) {
   }
   if (const ConfigNode* hs = cell.extension("harnesses")) {
     hs->requireSequence(true);
-    for (const ConfigNode& n : hs->items) out.harnesses.push_back(readHarness(n, cell));
-    for (std::size_t i = 0; i < out.harnesses.size(); ++i) {
+    std::vector<std::pair<std::string, long>> names;
+    for (const ConfigNode& n : hs->items) {
+      n.requireMap();
+      if (n.has("kind") && n.at("kind").isScalar() && n.at("kind").asString() == "cable") {
+        out.cables.push_back(readBoardCable(n));
+      } else {
+        out.harnesses.push_back(readHarness(n, cell));
+      }
+      names.emplace_back(n.at("name").asString(), n.line);
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
       for (std::size_t j = 0; j < i; ++j) {
-        if (out.harnesses[i].name == out.harnesses[j].name) {
-          throw InputError(cell.file.string(), lineRef(out.harnesses[i].line), "harnesses.name", "unique names", "a second " + out.harnesses[i].name);
+        if (names[i].first == names[j].first) {
+          throw InputError(cell.file.string(), lineRef(names[i].second), "harnesses.name", "unique names", "a second " + names[i].first);
         }
       }
     }
   }
+  if (const ConfigNode* scanner = cell.extension("scanner")) out.camera = readStereoCamera(*scanner);
   const ConfigNode* stations = cell.extension("scanner_stations");
   if (!stations || stations->items.empty()) {
     throw InputError(cell.file.string(), stations ? stations->where() : "", "scanner_stations", "at least one station", "none");
   }
   stations->requireSequence();
-  for (const ConfigNode& n : stations->items) out.stations.push_back({readStation(n), n.line});
+  for (const ConfigNode& n : stations->items) {
+    StationSpec spec;
+    spec.station = readStation(n, spec.look_at);
+    spec.line = n.line;
+    out.stations.push_back(std::move(spec));
+  }
   if (const ConfigNode* noise = cell.extension("noise")) {
     noise->requireMap();
     noise->checkKnownKeys({"range_sigma_base_mm", "range_sigma_per_m_mm", "angular_jitter_deg",

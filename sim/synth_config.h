@@ -25,13 +25,28 @@
 //        elevation_deg: [-40, 45], step_deg: 0.05, max_range_m: 30}
 //   noise: {range_sigma_base_mm: 0.5, range_sigma_per_m_mm: 0.1, angular_jitter_deg: 0,
 //           mixed_pixel_probability: 0.2, surface_irregularity_mm: 2}
+//
+// Before/after cells (an assembly board scanned before and after its cables are laid,
+// cable-description-before-after Sec. 3) name a stereo depth camera instead of a laser scanner and
+// lay cables on the board; `twin synth` then writes before.ply, after.ply and truth/cables.json:
+//   scanner: {kind: stereo_depth, image: [424, 240], horizontal_fov_deg: 87, depth_range_m: [0.07, 0.5],
+//             baseline_mm: 18, disparity_sigma_px: 0.08, native_width: 1280, flying_pixel_probability: 0.1,
+//             color_sigma: 2, ambient: 0.6,
+//             pose_change: {xyz: [0.004, -0.003, 0.001], rpy_deg: [0.3, -0.2, 0.8]}}  # after vs before
+//   harnesses:
+//     - {name: blue, kind: cable, radius_m: 0.0013, board_z: 0.02, route: [[x, y], ...],
+//        material: {color: [30, 60, 200]}, connector: {size: [0.014, 0.01, 0.008], color: [40, 40, 45]}}
+//   scanner_stations: [{name: c01, pose: {xyz: [..]}, look_at: [..]}, ...]   # the camera aims at look_at
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sim/board_cables.h"
+#include "sim/depth_camera.h"
 #include "sim/virtual_scanner.h"
 #include "twin/core/cell_config.h"
 #include "twin/core/joint_values.h"
@@ -91,6 +106,16 @@ struct HarnessSpec {
 
 struct StationSpec {
   ScannerStation station;
+  std::optional<Eigen::Vector3d> look_at;  // as written (a laser scanner only turns towards it)
+  long line = 0;
+};
+
+// The stereo depth camera of a before/after cell. The "after" pass sees the scene from every
+// station moved by `pose_change` (T_world_actual = pose_change * T_world_station) but reports its
+// points in the frame it believes it is in, so the after cloud is offset by pose_change^-1.
+struct BeforeAfterCamera {
+  StereoDepthCameraModel model;
+  Eigen::Isometry3d pose_change = Eigen::Isometry3d::Identity();
   long line = 0;
 };
 
@@ -99,6 +124,8 @@ struct SynthConfig {
   std::vector<EnvironmentObject> environment;
   std::vector<HarnessSpec> harnesses;
   std::vector<StationSpec> stations;
+  std::vector<BoardCableSpec> cables;         // harnesses of kind cable
+  std::optional<BeforeAfterCamera> camera;    // scanner: {kind: stereo_depth}
   ScannerNoise noise;
   double surface_irregularity_m = 0.002;
   long line = 0;

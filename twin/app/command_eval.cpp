@@ -26,8 +26,9 @@ int runEval(const EvalOptions& o) {
   const std::string text = evaluateOutputs(o.out_dir, o.truth_dir, o.params);
   if (!o.json_file.empty()) {
     const std::filesystem::path out = o.out_dir, truth = o.truth_dir;
-    checkOutputIsNotInput(o.json_file, {out / "fit.json", out / "segmentation.ply", out / "twin.json",
-                                        truth / "state.json", truth / "labels.ply", truth / "harness.json"});
+    checkOutputIsNotInput(o.json_file, {out / "fit.json", out / "segmentation.ply", out / "twin.json", out / "cables.json",
+                                        truth / "state.json", truth / "labels.ply", truth / "harness.json",
+                                        truth / "cables.json"});
     writeFileAtomically(o.json_file, text);
   }
   std::fwrite(text.data(), 1, text.size(), stdout);
@@ -40,7 +41,8 @@ CommandSpec evalCommand() {
   return {"eval", "Score a pipeline run against the virtual scanner's truth",
           [](CLI::App& sub, const GlobalOptions&) -> CommandRunner {
             auto o = std::make_shared<EvalOptions>();
-            sub.add_option("out", o->out_dir, "Folder of the run (fit.json, segmentation.ply, twin.json)")->required();
+            sub.add_option("out", o->out_dir, "Folder of the run (fit.json, segmentation.ply, twin.json, cables.json)")
+                ->required();
             sub.add_option("--truth", o->truth_dir, "truth/ folder written by twin synth")->required();
             sub.add_option("--json", o->json_file, "Also write the report to this file (atomically)");
             sub.add_option("--harness-match-distance", o->params.harness_match_max_distance_m,

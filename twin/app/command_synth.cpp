@@ -8,6 +8,7 @@
 #include "sim/synth_config.h"
 #include "sim/virtual_scanner.h"
 #include "twin/app/internal/command.h"
+#include "twin/app/internal/synth_board.h"
 #include "twin/app/internal/synth_truth.h"
 #include "twin/app/output_folder.h"
 #include "twin/app/progress.h"
@@ -60,6 +61,21 @@ int runSynth(const SynthOptions& o, const GlobalOptions& global) {
   const std::uint64_t seed = o.seed >= 0 ? std::uint64_t(o.seed) : cell.seed;
 
   const sim::CellScene scene = sim::buildCellScene(cell, synth, robots, clamp_models, seed);
+  if (synth.camera) {  // a before/after cell: a stereo camera over an assembly board
+    OutputFolder folder(o.out);
+    const BoardSynthSummary s = synthBoard(cell, robots, synth, scene, seed, folder.staging(), global.quiet);
+    folder.commit();
+    if (!global.quiet) {
+      std::printf("twin synth: %s -> %s: %zu cameras before and after, %lld + %lld points, %zu cables, seed %llu\n",
+                  o.cell.c_str(), folder.target().string().c_str(), s.stations, static_cast<long long>(s.before_points),
+                  static_cast<long long>(s.after_points), s.cables, static_cast<unsigned long long>(seed));
+    }
+    return 0;
+  }
+  if (!synth.cables.empty()) {
+    throw InputError(file, lineRef(synth.cables.front().line), "harnesses.kind",
+                     "static or dynamic (cables need scanner: {kind: stereo_depth})", "cable");
+  }
   const sim::VirtualScanner scanner(scene.surfaces);
   std::vector<PointCloud> clouds;
   std::int64_t points = 0;

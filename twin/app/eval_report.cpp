@@ -7,6 +7,7 @@
 #include <set>
 
 #include "reconstruction/accuracy_metrics.h"
+#include "twin/app/internal/eval_cables.h"
 #include "twin/app/internal/eval_sections.h"
 #include "twin/core/error.h"
 
@@ -205,6 +206,17 @@ std::string evaluateOutputs(const fs::path& out_dir, const fs::path& truth_dir, 
                                                 labels ? &*labels : nullptr, params);
     doc["harnesses"] = std::move(section.harnesses);
     doc["found_harnesses_unmatched"] = std::move(section.unmatched_found);
+  }
+
+  // Before/after cables (twin cables) against the cable truth of a before/after cell.
+  const fs::path cables_file = out_dir / "cables.json";
+  if (present(cables_file)) {
+    const fs::path cable_truth = truth_dir / "cables.json";
+    requireTruth(cable_truth, cables_file);
+    CableSection section = evalCableSection(cables_file, cable_truth);
+    doc["cables"] = std::move(section.cables);
+    doc["cables_not_found"] = std::move(section.not_found);
+    if (!section.registration.is_null()) doc["cable_registration"] = std::move(section.registration);
   }
 
   if (twin) {

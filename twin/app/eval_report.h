@@ -27,6 +27,12 @@
 //   Matching: the mean distance from a truth harness's centerline samples to a found centerline
 //   is the cost; pairs are taken greedily from the smallest cost up, one to one, up to
 //   EvalParams::harness_match_max_distance_m. found_harnesses_unmatched: ids of the others.
+// "cables" (OUT/cables.json of twin cables vs truth/cables.json of a before/after cell; cables matched
+//   by name), one entry per cable and curve method: name, method, smoothness_per_mm, length_mm,
+//   length_truth_mm, length_error_rel ((found - truth) / truth), chamfer_mm (as twin cables computed
+//   them), truth_distance_mm {mean, max} (from each curve sample to the true centerline).
+//   cables_not_found: truth cables without a curve. cable_registration {method,
+//   translation_error_mm, rotation_error_deg}: the found T_before_after against the truth's.
 // "timing_s": "fit" = the sum of fit.json robots[].time_s, the other stages from twin.json timing_s.
 #pragma once
 

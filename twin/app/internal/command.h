@@ -30,6 +30,7 @@ CommandSpec convertCommand();
 CommandSpec synthCommand();
 CommandSpec evalCommand();
 CommandSpec fitCommand();
+CommandSpec cablesCommand();
 CommandSpec segmentCommand();
 
 }  // namespace twin::app
