@@ -9,6 +9,9 @@ packages=(
   libbullet-dev libbullet-extras-dev libeigen3-dev libpcl-dev libcgal-dev libembree-dev
   libnanoflann-dev libtbb-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # check_urdf (a test loads the exported twin URDF with ROS's own checker) and headless Chromium
+  # (a test renders the interference report page).
+  liburdfdom-tools chromium
   # The sanitizer job and the fuzz targets (scripts/test-sanitizers.sh, fuzz/): clang 14, its
   # sanitizer and libFuzzer runtimes, llvm-symbolizer for readable reports.
   clang-14 libclang-rt-14-dev llvm-14
