@@ -57,6 +57,7 @@ struct ColliderData {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();    // now
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();  // at the end of the next step
   bool kinematic = false;
+  std::string name;
 };
 
 struct Pin {
@@ -304,6 +305,7 @@ int RopeWorld::addCollider(const Collider& collider, const std::vector<Mesh>& co
   ColliderData data;
   data.pose = data.target = collider.T_world_body;
   data.kinematic = collider.kinematic;
+  data.name = collider.name;
   const btTransform T = toBt(collider.T_world_body);
   for (const Mesh& piece : pieces) {
     PieceBody pb;
@@ -482,6 +484,39 @@ Eigen::Vector3d RopeWorld::clampPoint(int rope, int end) const {
 }
 
 RopeStatus RopeWorld::ropeStatus(int rope) const { return impl_->status(rope); }
+
+std::vector<NodeContact> RopeWorld::ropeContacts(int rope, double tolerance_m) const {
+  const Impl& im = *impl_;
+  const RopeData& r = im.ropes.at(rope);
+  const btSoftBody& sb = *r.body;
+  const double radius = r.params.radius_m - im.params.collider_margin_m;
+  const int n = sb.m_nodes.size();
+  std::vector<NodeContact> best(n);
+  for (int c = 0; c < static_cast<int>(im.colliders.size()); ++c) {
+    for (const PieceBody& pb : im.colliders[c].pieces) {
+      btVector3 lo, hi;
+      pb.body->getAabb(lo, hi);
+      const Vec3 grow = Vec3::Constant(radius + tolerance_m);
+      const Vec3 blo = fromBt(lo) - grow, bhi = fromBt(hi) + grow;
+      for (int i = r.first_free; i <= r.last_free; ++i) {
+        if (sb.m_nodes[i].m_battach) continue;
+        const Vec3 x = fromBt(sb.m_nodes[i].m_x);
+        if ((x.array() < blo.array()).any() || (x.array() > bhi.array()).any()) continue;
+        btGjkEpaSolver2::sResults res;
+        const double d = btGjkEpaSolver2::SignedDistance(sb.m_nodes[i].m_x, 0.0, pb.shape.get(),
+                                                         pb.body->getWorldTransform(), res) - radius;
+        if (d <= tolerance_m && (best[i].collider < 0 || d < best[i].clearance_m)) best[i] = {i, c, d};
+      }
+    }
+  }
+  std::vector<NodeContact> out;
+  for (const NodeContact& nc : best)
+    if (nc.collider >= 0) out.push_back(nc);
+  return out;
+}
+
+double RopeWorld::ropeRestLinkLength(int rope) const { return impl_->ropes.at(rope).rest; }
+const std::string& RopeWorld::colliderName(int collider) const { return impl_->colliders.at(collider).name; }
 double RopeWorld::time() const { return impl_->time; }
 int RopeWorld::colliderCount() const { return static_cast<int>(impl_->colliders.size()); }
 int RopeWorld::colliderPieceCount(int collider) const {

@@ -83,6 +83,13 @@ struct RopeWorldParams {
   ConvexPiecesParams pieces;
 };
 
+// A rope node touching a collider (RopeWorld::ropeContacts).
+struct NodeContact {
+  int node = -1;
+  int collider = -1;
+  double clearance_m = 0.0;  // rope surface to the collider's nearest convex piece; < 0 = penetration
+};
+
 struct SettleParams {
   double max_time_s = 20.0;  // simulated
   // Converged when no node moved faster than this, averaged over one window (a per-step speed
@@ -158,6 +165,11 @@ class RopeWorld {
   // Where the clamp of end 0 (a) or 1 (b) is now.
   Eigen::Vector3d clampPoint(int rope, int end) const;
   RopeStatus ropeStatus(int rope) const;
+  // The free nodes (not pinned, not in the contact-free ends) whose surface is within tolerance_m
+  // of a collider, each with its nearest collider, in node order (same GJK distance as ropeStatus).
+  std::vector<NodeContact> ropeContacts(int rope, double tolerance_m) const;
+  double ropeRestLinkLength(int rope) const;  // rest length of one link (all links are equal)
+  const std::string& colliderName(int collider) const;
   double time() const;
   int colliderCount() const;
   int colliderPieceCount(int collider) const;

@@ -1,0 +1,148 @@
+#include "sim/rope_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sim/internal/rope_scene.h"
+#include "twin/core/error.h"
+
+namespace twin::sim {
+namespace {
+
+internal::RopeSceneSettings sceneSettings(const RopeCalibrationParams& p) {
+  internal::RopeSceneSettings s;
+  s.world.time_step_s = p.time_step_s;
+  s.world.solver_iterations = p.solver_iterations;
+  s.max_segment_length_m = p.max_segment_length_m;
+  s.segment_over_radius = p.segment_over_radius;
+  s.contact_free_end_m = p.contact_free_end_m;
+  return s;
+}
+
+// Golden-section minimisation of f on [lo, hi] with exactly `evaluations` calls (>= 2);
+// returns the best argument seen and its value.
+template <class F>
+std::pair<double, double> goldenSection(double lo, double hi, int evaluations, F&& f) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = lo, b = hi;
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  double best_x = f1 <= f2 ? x1 : x2, best_f = std::min(f1, f2);
+  for (int k = 2; k < evaluations; ++k) {
+    if (f1 <= f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = f(x1);
+      if (f1 < best_f) best_f = f1, best_x = x1;
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = f(x2);
+      if (f2 < best_f) best_f = f2, best_x = x2;
+    }
+  }
+  return {best_x, best_f};
+}
+
+}  // namespace
+
+double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& poly) {
+  if (poly.size() == 1) return (p - poly[0]).norm();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
+    const Eigen::Vector3d d = poly[i + 1] - poly[i];
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - poly[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (poly[i] + t * d)).norm());
+  }
+  return best;
+}
+
+SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
+                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
+                          const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
+                          const RopeCalibrationParams& params) {
+  internal::RopeScene scene =
+      internal::buildRopeScene(robot, colliders, T_world_base, q_scan, {spec}, environment, sceneSettings(params));
+  const SettleResult settle = scene.world.settle(params.settle);
+  SimToScan out;
+  out.converged = settle.converged;
+  out.settled = scene.world.ropeNodes(scene.ropes[0]);
+  const std::vector<double>& radius = scene.node_radius[0];
+  double sum = 0.0;
+  for (std::size_t i = 0; i < out.settled.size(); ++i) {
+    if (!out.settled[i].allFinite()) {
+      out.mean_over_radius = out.max_over_radius = std::numeric_limits<double>::infinity();
+      out.max_node = static_cast<int>(i);
+      return out;
+    }
+    const double d = distanceToPolyline(out.settled[i], spec.centerline) / radius[i];
+    sum += d;
+    if (d > out.max_over_radius || out.max_node < 0) {
+      out.max_over_radius = d;
+      out.max_node = static_cast<int>(i);
+    }
+  }
+  out.mean_over_radius = sum / static_cast<double>(out.settled.size());
+  return out;
+}
+
+RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotColliders& colliders,
+                                    const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
+                                    const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
+                                    const RopeCalibrationParams& params) {
+  if (!(params.min_stiffness_Nm2 > 0.0 && params.max_stiffness_Nm2 > params.min_stiffness_Nm2) ||
+      params.stiffness_evaluations < 2 || params.length_evaluations < 0 || !(params.length_uncertainty >= 0.0)) {
+    throw InputError("", "rope calibration parameters", "stiffness range / evaluations / length_uncertainty",
+                     "0 < min < max, >= 2 evaluations, uncertainty >= 0", "a value out of range");
+  }
+  RopeCalibrationResult out;
+  out.harness_id = spec.harness_id;
+  // The rest length the scene would use for length_m = 0 (the polyline through the clamps).
+  RopeSpec base = spec;
+  {
+    internal::RopeScene probe = internal::buildRopeScene(robot, colliders, T_world_base, q_scan, {spec}, {},
+                                                         sceneSettings(params));
+    base.length_m = probe.prepared[0].params.length_m;
+  }
+  out.initial = compareWithScan(robot, colliders, T_world_base, q_scan, base, environment, params);
+  out.evaluations = 1;
+  SimToScan best = out.initial;
+  double best_ei = base.material.bending_stiffness_Nm2, best_len = base.length_m;
+  auto evaluate = [&](double ei, double len) {
+    RopeSpec s = base;
+    s.material.bending_stiffness_Nm2 = ei;
+    s.length_m = len;
+    ++out.evaluations;
+    try {
+      SimToScan r = compareWithScan(robot, colliders, T_world_base, q_scan, s, environment, params);
+      if (r.mean_over_radius < best.mean_over_radius) {
+        best = r;
+        best_ei = ei;
+        best_len = len;
+      }
+      return r.mean_over_radius;
+    } catch (const InputError&) {
+      return std::numeric_limits<double>::infinity();  // e.g. too short to leave the clamps
+    }
+  };
+  const double l0 = base.length_m;
+  goldenSection(std::log10(params.min_stiffness_Nm2), std::log10(params.max_stiffness_Nm2),
+                params.stiffness_evaluations, [&](double x) { return evaluate(std::pow(10.0, x), l0); });
+  if (params.length_evaluations >= 2 && params.length_uncertainty > 0.0) {
+    const double ei = best_ei;
+    goldenSection(l0 * (1.0 - params.length_uncertainty), l0 * (1.0 + params.length_uncertainty),
+                  params.length_evaluations, [&](double len) { return evaluate(ei, len); });
+  }
+  out.calibrated = best;
+  out.bending_stiffness_Nm2 = best_ei;
+  out.rest_length_m = best_len;
+  return out;
+}
+
+}  // namespace twin::sim
