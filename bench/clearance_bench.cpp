@@ -1,0 +1,218 @@
+// Environment clearance of a robot link through our distance field (collision/, exact candidates
+// near the margin) against FCL's octree distance (fcl::OcTree over an octomap of the same points)
+// on the same link poses, side by side in one run: time per query, the speed ratio (goal >= 10x)
+// and the largest difference of the answers (FCL measures to the occupied voxel boxes, so within a
+// voxel). Then the whole check: ht_r6 running scenarios/demo's weld_fixture with two ropes (nodes
+// carried along link_3 and link_5) against the environment, in program seconds per wall second
+// (goal >= 20x real time).
+//
+//   clearance_bench [points (default 5000000)] [queries (default 300)]
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/distance.h>
+#include <octomap/octomap.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "collision/clearance_sampling.h"
+#include "collision/collision_scene.h"
+#include "collision/environment_distance_field.h"
+#include "collision/interference_events.h"
+#include "twin/core/kinematics.h"
+#include "twin/core/program.h"
+#include "twin/core/robot_loader.h"
+#include "twin/core/time_parameterization.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A cell-sized environment: floor, fence walls, a table with a part, a pillar; jittered points.
+std::vector<Eigen::Vector3f> makeEnvironment(std::size_t count) {
+  struct Face { Eigen::Vector3d o, a, b; };
+  const std::vector<Face> faces = {
+      {{-2.0, -2.3, 0.0}, {5.8, 0, 0}, {0, 5.1, 0}},     // floor
+      {{-2.0, -2.3, 0.0}, {5.8, 0, 0}, {0, 0, 2.0}},     // fence south
+      {{3.8, -2.3, 0.0}, {0, 5.1, 0}, {0, 0, 2.0}},      // fence east
+      {{1.5, 0.2, 0.85}, {1.2, 0, 0}, {0, 0.8, 0}},      // table top
+      {{1.8, 0.42, 0.85}, {0.6, 0, 0}, {0, 0, 0.25}},    // part front
+      {{1.8, 0.42, 1.1}, {0.6, 0, 0}, {0, 0.35, 0}},     // part top
+      {{-1.8, 2.0, 0.0}, {0.4, 0, 0}, {0, 0, 3.5}},      // pillar
+  };
+  double total = 0;
+  for (const Face& f : faces) total += f.a.cross(f.b).norm();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0), n(-0.002, 0.002);
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(count);
+  for (const Face& f : faces) {
+    const std::size_t k = std::size_t(double(count) * f.a.cross(f.b).norm() / total);
+    for (std::size_t i = 0; i < k; ++i) {
+      const Eigen::Vector3d p = f.o + u(rng) * f.a + u(rng) * f.b + Eigen::Vector3d(n(rng), n(rng), n(rng));
+      pts.push_back(p.cast<float>());
+    }
+  }
+  return pts;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::size_t count = argc > 1 ? std::stoul(argv[1]) : 5'000'000;
+  const int queries = argc > 2 ? std::stoi(argv[2]) : 300;
+  const std::string src = TWIN_SOURCE_DIR;
+  twin::RobotLoadOptions lo;
+  lo.load_visual = false;
+  const twin::RobotModel robot = twin::loadRobotModel(src + "/assets/robots/ht_r6/ht_r6.urdf", lo);
+  const std::vector<Eigen::Vector3f> points = makeEnvironment(count);
+  std::printf("environment: %zu points\n", points.size());
+
+  // Ours.
+  auto t = Clock::now();
+  twin::DistanceFieldParams fp;
+  fp.voxel_m = 0.015;
+  fp.truncation_m = 0.3;
+  fp.region = Eigen::AlignedBox3d(Eigen::Vector3d(-1.6, -1.9, -0.1), Eigen::Vector3d(3.0, 2.0, 2.6));
+  const twin::EnvironmentDistanceField field(points, fp);
+  const double build_ours = since(t);
+  twin::SceneDescription desc;
+  desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
+  twin::CollisionScene scene(desc, &field);
+  // FCL octree at the same resolution.
+  t = Clock::now();
+  auto octo = std::make_shared<octomap::OcTree>(fp.voxel_m);
+  for (const auto& p : points) octo->updateNode(octomap::point3d(p.x(), p.y(), p.z()), true, true);
+  octo->updateInnerOccupancy();
+  auto fcl_tree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(octo));
+  const double build_fcl = since(t);
+  std::printf("build: distance field + k-d tree %.2f s (voxel %.4f m, grid %d x %d x %d), octomap + fcl::OcTree %.2f s\n",
+              build_ours, field.voxel(), field.stats().dims.x(), field.stats().dims.y(), field.stats().dims.z(), build_fcl);
+
+  // Queries: every link with geometry at random joint states.
+  const int link = robot.linkIndex("link_3");
+  const twin::Mesh& mesh = robot.links[std::size_t(link)].collision.mesh;
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> tris;
+  for (const auto& tr : mesh.triangles) tris.emplace_back(tr[0], tr[1], tr[2]);
+  bvh->beginModel();
+  bvh->addSubModel(mesh.vertices, tris);
+  bvh->endModel();
+  int pair = -1;
+  for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
+    if (scene.pairs()[p].b == twin::kEnvironmentObject && scene.ref(scene.pairs()[p].a).name == "link_3") pair = int(p);
+  }
+  std::mt19937 rng(5);
+  std::vector<Eigen::VectorXd> qs;
+  for (int i = 0; i < queries; ++i) {
+    Eigen::VectorXd q(robot.dof());
+    for (int j = 0; j < robot.dof(); ++j) {
+      const auto& lim = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])].limits;
+      q[j] = std::uniform_real_distribution<double>(std::max(lim.lower, -2.0), std::min(lim.upper, 2.0))(rng);
+    }
+    qs.push_back(q);
+  }
+  std::vector<double> ours(qs.size()), theirs(qs.size());
+  t = Clock::now();
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    scene.setState({{qs[i]}, {}});
+    ours[i] = scene.clearance(pair, twin::DistanceMethod::kFast, 0.1).clearance;  // exact below margin + band
+  }
+  const double time_ours = since(t) / double(qs.size());
+  t = Clock::now();
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    const auto T = twin::forwardKinematics(robot, Eigen::Isometry3d::Identity(), qs[i]);
+    fcl::DistanceRequestd req;
+    fcl::DistanceResultd res;
+    fcl::distance(bvh.get(), T[std::size_t(link)], fcl_tree.get(), fcl::Transform3d::Identity(), req, res);
+    theirs[i] = res.min_distance;
+  }
+  const double time_fcl = since(t) / double(qs.size());
+  double max_diff = 0, max_diff_near = 0;
+  int near = 0;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    const double a = std::max(0.0, ours[i]), b = std::max(0.0, theirs[i]);
+    if (a < 0.1 || b < 0.1) {  // both exact-ish there: ours exact, FCL to voxel boxes
+      max_diff_near = std::max(max_diff_near, std::abs(a - b));
+      ++near;
+    }
+    if (a < 0.3 && b < 0.3) max_diff = std::max(max_diff, std::abs(a - b));
+  }
+  std::printf("link_3 vs environment, %zu poses: ours %.1f us/query, FCL octree %.1f us/query, ratio %.1fx (goal >= 10x)\n",
+              qs.size(), time_ours * 1e6, time_fcl * 1e6, time_fcl / time_ours);
+  std::printf("  max |difference| %.4f m below 0.3 m; %.4f m over %d poses below 0.1 m (voxel %.4f m)\n", max_diff,
+              max_diff_near, near, fp.voxel_m);
+
+  // The whole check with two ropes carried by link_3 and link_5.
+  const twin::Program program = twin::loadProgram(src + "/scenarios/demo/programs/weld_fixture.yaml", robot);
+  const twin::TimedProgram timed = twin::planProgram(program, robot);
+  twin::SceneDescription full;
+  full.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
+  const int rope_nodes = 40;
+  const int carriers[2] = {robot.linkIndex("link_3"), robot.linkIndex("link_5")};
+  for (int r = 0; r < 2; ++r) {
+    twin::RopeSpec spec;
+    spec.name = "rope_" + std::to_string(r);
+    spec.radius_m.assign(rope_nodes, 0.02);
+    spec.first_allowed = {robot.links[std::size_t(carriers[r])].name};
+    spec.last_allowed = spec.first_allowed;
+    spec.end_segments = 3;
+    full.ropes.push_back(spec);
+  }
+  twin::CollisionScene check_scene(full, &field);
+  auto state_at = [&](double time) {
+    twin::SceneState s;
+    s.q.push_back(timed.position(time));
+    const auto T = twin::forwardKinematics(robot, Eigen::Isometry3d::Identity(), s.q[0]);
+    for (int r = 0; r < 2; ++r) {
+      std::vector<Eigen::Vector3d> nodes;
+      for (int i = 0; i < rope_nodes; ++i) {
+        const double u = double(i) / (rope_nodes - 1);
+        nodes.push_back(T[std::size_t(carriers[r])] * Eigen::Vector3d(-0.1 + 0.5 * u, 0.2 + 0.05 * std::sin(M_PI * u), 0.1));
+      }
+      s.rope_nodes.push_back(nodes);
+    }
+    return s;
+  };
+  twin::SceneMotion motion;
+  Eigen::VectorXd vmax = Eigen::VectorXd::Zero(robot.dof());
+  for (const auto& s : timed.steps) {
+    if (s.profile.cruise_end_s > 0) vmax = vmax.cwiseMax(s.profile.delta.cwiseAbs() / s.profile.cruise_end_s);
+  }
+  motion.joint_speed_max.push_back(vmax);
+  // Rope nodes move with their carrier links: their largest speed on a 1 ms sweep, with 20 % slack.
+  double rope_speed = 0;
+  {
+    twin::SceneState prev = state_at(0.0);
+    for (double time = 0.001; time <= timed.duration(); time += 0.001) {
+      const twin::SceneState s = state_at(time);
+      for (int r = 0; r < 2; ++r) {
+        for (int i = 0; i < rope_nodes; ++i) {
+          rope_speed = std::max(rope_speed, (s.rope_nodes[r][i] - prev.rope_nodes[r][i]).norm() / 0.001);
+        }
+      }
+      prev = s;
+    }
+    rope_speed *= 1.2;
+  }
+  motion.rope_node_speed_max = rope_speed;
+  twin::ClearanceSamplingParams sp;
+  t = Clock::now();
+  const twin::ClearanceTimeline timeline = twin::sampleClearance(check_scene, state_at, 0, timed.duration(), motion, sp);
+  twin::InterferenceParams ip;
+  const auto events = twin::findInterferenceEvents(timeline, check_scene, [&](int p, double time) {
+    check_scene.setState(state_at(time));
+    return check_scene.clearance(p, twin::DistanceMethod::kFast, INFINITY);
+  }, ip);
+  const double wall = since(t);
+  std::printf("whole check: %.2f s program, %zu samples (step %.2f ms, tolerance %.1f mm), %zu pairs, %zu measurements, "
+              "%zu events: %.2f s wall = %.1fx real time (goal >= 20x)\n",
+              timed.duration(), timeline.times_s.size(), timeline.step_s * 1e3, sp.tolerance_m * 1e3, check_scene.pairs().size(),
+              timeline.measurements, events.size(), wall, timed.duration() / wall);
+  return 0;
+}

@@ -1,0 +1,296 @@
+// The pair distances of CollisionScene (collision_scene.h).
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "collision/internal/collision_scene_impl.h"
+#include "collision/segment_distance.h"
+
+namespace twin {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Eigen::Isometry3d capsulePose(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = 0.5 * (p0 + p1);
+  const Eigen::Vector3d d = p1 - p0;
+  if (d.norm() > 1e-12) {
+    T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d.normalized()).toRotationMatrix();
+  }
+  return T;
+}
+
+// FCL distance between two posed geometries; overlap -> clearance 0 with a contact point as witness
+// on both sides (FCL gives no depth for meshes, LIBRARY_NOTES).
+PairClearance fclDistance(const fcl::CollisionGeometryd* a, const Eigen::Isometry3d& Ta,
+                          const fcl::CollisionGeometryd* b, const Eigen::Isometry3d& Tb) {
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  request.enable_signed_distance = false;
+  fcl::DistanceResultd result;
+  fcl::distance(a, Ta, b, Tb, request, result);
+  PairClearance out;
+  if (result.min_distance > 0.0) {
+    out.clearance = result.min_distance;
+    out.witness_a = result.nearest_points[0];
+    out.witness_b = result.nearest_points[1];
+  } else {
+    out.clearance = 0.0;
+    fcl::CollisionRequestd creq(1, true);
+    fcl::CollisionResultd cres;
+    fcl::collide(a, Ta, b, Tb, creq, cres);
+    if (cres.numContacts() > 0) out.witness_a = out.witness_b = cres.getContact(0).pos;
+    else out.witness_a = result.nearest_points[0], out.witness_b = result.nearest_points[1];
+  }
+  out.lower_bound = out.clearance;
+  return out;
+}
+
+double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (closestPointOnSegment(p, a, b) - p).norm();
+}
+
+PairClearance notMeasured(double estimate, double lower_bound) {
+  PairClearance c;
+  c.exact = false;
+  c.clearance = estimate;
+  c.lower_bound = lower_bound;
+  return c;
+}
+
+}  // namespace
+
+PairClearance CollisionScene::Impl::meshMesh(int a, int b, double exact_below) const {
+  const auto [ca, ra] = sphere(a);
+  const auto [cb, rb] = sphere(b);
+  const double lb = (ca - cb).norm() - ra - rb;
+  if (lb > exact_below) return notMeasured(lb, lb);
+  return fclDistance(geometry[std::size_t(a)].bvh.get(), T_world[std::size_t(a)], geometry[std::size_t(b)].bvh.get(),
+                     T_world[std::size_t(b)]);
+}
+
+PairClearance CollisionScene::Impl::ropeMesh(int rope_obj, int mesh_obj, double exact_below) const {
+  const int rope = objects[std::size_t(rope_obj)].rope;
+  const auto& nodes = state.rope_nodes[std::size_t(rope)];
+  const auto& radius = rope_radius[std::size_t(rope)];
+  const auto [lo, hi] = segmentRange(rope, mesh_obj);
+  const auto [c, r] = sphere(mesh_obj);
+  // Branch and bound over the capsules: the nearest bounding-sphere bound first.
+  std::vector<std::pair<double, int>> order;
+  for (int k = lo; k < hi; ++k) {
+    const double lb = pointSegmentDistance(c, nodes[std::size_t(k)], nodes[std::size_t(k) + 1]) - r - radius[std::size_t(k)];
+    order.emplace_back(lb, k);
+  }
+  std::sort(order.begin(), order.end());
+  if (order.empty()) return notMeasured(kInf, kInf);
+  if (order.front().first > exact_below) return notMeasured(order.front().first, order.front().first);
+  PairClearance best;
+  best.clearance = kInf;
+  for (const auto& [lb, k] : order) {
+    if (lb >= best.clearance) break;
+    const Eigen::Vector3d p0 = nodes[std::size_t(k)], p1 = nodes[std::size_t(k) + 1];
+    const double len = (p1 - p0).norm();
+    PairClearance d;
+    if (len > 1e-9) {
+      fcl::Capsuled capsule(radius[std::size_t(k)], len);
+      d = fclDistance(geometry[std::size_t(mesh_obj)].bvh.get(), T_world[std::size_t(mesh_obj)], &capsule, capsulePose(p0, p1));
+    } else {
+      fcl::Sphered ball(radius[std::size_t(k)]);
+      d = fclDistance(geometry[std::size_t(mesh_obj)].bvh.get(), T_world[std::size_t(mesh_obj)], &ball, capsulePose(p0, p0));
+    }
+    if (d.clearance < best.clearance) {
+      best = d;
+      std::swap(best.witness_a, best.witness_b);  // a is the rope
+    }
+    if (best.clearance <= 0.0) break;
+  }
+  best.lower_bound = best.clearance;
+  return best;
+}
+
+PairClearance CollisionScene::Impl::ropeRope(int a, int b) const {
+  const int ra = objects[std::size_t(a)].rope, rb = objects[std::size_t(b)].rope;
+  const auto& na = state.rope_nodes[std::size_t(ra)];
+  const auto& nb = state.rope_nodes[std::size_t(rb)];
+  PairClearance best;
+  best.clearance = kInf;
+  for (std::size_t i = 0; i + 1 < na.size(); ++i) {
+    for (std::size_t j = 0; j + 1 < nb.size(); ++j) {
+      const SegmentClosest s = segmentSegmentClosest(na[i], na[i + 1], nb[j], nb[j + 1]);
+      const double ri = rope_radius[std::size_t(ra)][i], rj = rope_radius[std::size_t(rb)][j];
+      const double d = s.distance - ri - rj;
+      if (d < best.clearance) {
+        best.clearance = d;
+        const Eigen::Vector3d dir = s.distance > 1e-12 ? Eigen::Vector3d((s.on_second - s.on_first) / s.distance) : Eigen::Vector3d::UnitZ();
+        best.witness_a = s.on_first + ri * dir;
+        best.witness_b = s.on_second - rj * dir;
+      }
+    }
+  }
+  best.lower_bound = best.clearance;
+  return best;
+}
+
+// Object against the scanned points. Samples x_i of the object's surface (meshes) or axis (ropes)
+// with offsets o_i (the sample gap, plus the capsule radius for ropes) such that, for every point p,
+// clearance(p) >= |p - x_i| - o_i for some... and every p with clearance(p) <= U lies within U + o_i
+// of some sample x_i. So: an upper bound U (a sample's exact nearest point), then every point within
+// U + o_i of a sample is a candidate with lower bound |p - x_i| - o_i; candidates are measured
+// exactly in order of their bounds until the bound passes the best (exact: no point is missed).
+PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMethod method, double exact_below) const {
+  const SceneObject& obj = objects[std::size_t(object)];
+  const bool rope = obj.rope >= 0;
+  const EnvironmentDistanceField& field = *env;
+  const double err = field.maxError();
+  // Samples (world), offsets to the surface, and the bounding sphere.
+  std::vector<Eigen::Vector3d> x;
+  std::vector<double> offset, radius_of;  // radius_of: capsule radius (0 for meshes)
+  Eigen::Vector3d centre;
+  double bound_r = 0.0;
+  if (rope) {
+    const auto& nodes = state.rope_nodes[std::size_t(obj.rope)];
+    const auto& rad = rope_radius[std::size_t(obj.rope)];
+    const double spacing = params.surface_sample_m;
+    Eigen::AlignedBox3d box;
+    for (const auto& n : nodes) box.extend(n);
+    centre = box.center();
+    for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+      const double len = (nodes[k + 1] - nodes[k]).norm();
+      const int n = std::max(1, int(std::ceil(len / spacing)));
+      for (int i = 0; i <= n; ++i) {
+        x.push_back(nodes[k] + (double(i) / n) * (nodes[k + 1] - nodes[k]));
+        offset.push_back(0.5 * len / n + rad[k]);
+        radius_of.push_back(rad[k]);
+        bound_r = std::max(bound_r, (x.back() - centre).norm() + rad[k]);
+      }
+    }
+  } else {
+    const RigidGeometry& g = geometry[std::size_t(object)];
+    const Eigen::Isometry3d& T = T_world[std::size_t(object)];
+    x.reserve(g.samples.size());
+    for (const auto& s : g.samples) x.push_back(T * s);
+    offset.assign(x.size(), g.sample_gap);
+    radius_of.assign(x.size(), 0.0);
+    centre = T * g.centre;
+    bound_r = g.radius;
+  }
+  if (x.empty()) return notMeasured(kInf, kInf);
+  // Exact signed clearance of one environment point and the object's closest point to it.
+  auto exactAt = [&](const Eigen::Vector3d& p, double upper, Eigen::Vector3d& on_object) -> double {
+    if (rope) {
+      const auto& nodes = state.rope_nodes[std::size_t(obj.rope)];
+      const auto& rad = rope_radius[std::size_t(obj.rope)];
+      double best = kInf;
+      for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+        const Eigen::Vector3d q = closestPointOnSegment(p, nodes[k], nodes[k + 1]);
+        const double dq = (q - p).norm();
+        const double d = dq - rad[k];
+        if (d < best) {
+          best = d;
+          on_object = dq > 1e-12 ? Eigen::Vector3d(q + (p - q) * (rad[k] / dq)) : q;
+        }
+      }
+      return best;
+    }
+    const RigidGeometry& g = geometry[std::size_t(object)];
+    const Eigen::Isometry3d& T = T_world[std::size_t(object)];
+    const MeshPointHit hit = g.points.closest(T.inverse() * p, upper);
+    if (hit.triangle < 0) return kInf;
+    on_object = T * hit.point;
+    return hit.distance;
+  };
+  double upper = kInf;
+  std::vector<double> field_value;
+  if (method == DistanceMethod::kFast) {
+    const double lb_sphere = field.approximate(centre) - err - bound_r;
+    if (lb_sphere > exact_below) return notMeasured(lb_sphere, lb_sphere);
+    field_value.resize(x.size());
+    double estimate = kInf, lower = kInf;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      field_value[i] = field.approximate(x[i]);
+      estimate = std::min(estimate, field_value[i] - radius_of[i]);
+      lower = std::min(lower, field_value[i] - err - offset[i]);
+    }
+    if (lower > exact_below) return notMeasured(estimate, lower);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (field_value[i] - radius_of[i] > estimate + 2.0 * err) continue;
+      const EnvironmentPoint n = field.nearest(x[i]);
+      if (n.found) upper = std::min(upper, n.distance - radius_of[i]);
+    }
+  } else {
+    const EnvironmentPoint n = field.nearest(centre);
+    if (!n.found) return notMeasured(kInf, kInf);
+    const double lb_sphere = n.distance - bound_r;
+    if (lb_sphere > exact_below) return notMeasured(lb_sphere, lb_sphere);
+    Eigen::Vector3d unused;
+    upper = exactAt(n.point, kInf, unused);
+  }
+  // Candidates within U + o_i of a sample, each with its best lower bound.
+  std::vector<std::uint32_t> hits;
+  std::vector<std::pair<double, std::uint32_t>> candidates;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double r = upper + offset[i];
+    if (!field_value.empty() && field_value[i] - err > r) continue;
+    hits.clear();
+    field.pointsWithin(x[i], r, hits);
+    for (std::uint32_t h : hits) {
+      candidates.emplace_back((field.points()[h].cast<double>() - x[i]).norm() - offset[i], h);
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const auto& l, const auto& r) {
+    return l.second != r.second ? l.second < r.second : l.first < r.first;
+  });
+  candidates.erase(std::unique(candidates.begin(), candidates.end(),
+                               [](const auto& l, const auto& r) { return l.second == r.second; }),
+                   candidates.end());
+  std::sort(candidates.begin(), candidates.end());
+  PairClearance best;
+  best.clearance = upper;
+  bool found = false;
+  for (const auto& [lb, index] : candidates) {
+    if (found && lb >= best.clearance) break;
+    const Eigen::Vector3d p = field.points()[index].cast<double>();
+    Eigen::Vector3d on_object;
+    const double d = exactAt(p, found ? best.clearance + 1e-12 : kInf, on_object);
+    if (d < best.clearance || !found) {
+      if (d > best.clearance && found) continue;
+      if (!std::isfinite(d)) continue;
+      best.clearance = d;
+      best.witness_a = on_object;
+      best.witness_b = p;
+      found = true;
+    }
+  }
+  if (!found) return notMeasured(upper, upper);  // cannot happen: U came from a point
+  // Points inside a closed mesh (winding number, mesh_point_distance.h) have gone through the
+  // surface: in contact, the clearance is minus the deepest candidate's distance to the surface
+  // (candidates reach about one sample gap deep, so deeper penetration reads as at least that).
+  if (!rope && best.clearance <= geometry[std::size_t(object)].sample_gap) {
+    const RigidGeometry& g = geometry[std::size_t(object)];
+    const Eigen::Isometry3d T_inv = T_world[std::size_t(object)].inverse();
+    double depth = 0.0;
+    for (const auto& [lb, index] : candidates) {
+      if (lb > g.sample_gap) break;
+      const Eigen::Vector3d p = field.points()[index].cast<double>();
+      const Eigen::Vector3d local = T_inv * p;
+      const MeshPointHit hit = g.points.closest(local, 2.0 * g.sample_gap + 1e-9);
+      if (hit.triangle < 0 || hit.distance <= depth) continue;
+      if (g.points.windingNumber(local) > 0.5) {
+        depth = hit.distance;
+        best.witness_a = T_world[std::size_t(object)] * hit.point;
+        best.witness_b = p;
+      }
+    }
+    if (depth > 0.0) best.clearance = -depth;
+  }
+  best.lower_bound = best.clearance;
+  return best;
+}
+
+}  // namespace twin

@@ -1,0 +1,126 @@
+// The acceptance check of the fast path on the scenario program: scenarios/demo's weld_fixture on
+// HarnessTwin's ht_r6 robot (scan pose = truth pose) against point-sampled copies of the demo
+// cell's fixture table and part (the program brings the forearm close to the part), with the
+// robot's self pairs. Every event of the exhaustive reference (dense sampling, k-d tree only, no
+// distance field) must be found by the fast path, each near miss's minimum within 1 mm (collision depths are not compared), and the fast path must
+// report nothing the reference does not see within the tolerance.
+// program.h first: <signal.h> (pulled in by gtest here) defines a si_value macro.
+#include "twin/core/program.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "collision/clearance_sampling.h"
+#include "collision/collision_scene.h"
+#include "collision/interference_events.h"
+#include "collision_test_scenes.h"
+#include "test_paths.h"
+#include "twin/core/robot_loader.h"
+#include "twin/core/time_parameterization.h"
+
+namespace twin {
+namespace {
+
+// Points on the faces of a box of `size` centred at `centre`, turned by yaw about z.
+void addTurnedBox(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3d& centre, const Eigen::Vector3d& size,
+                  double yaw_deg, double spacing) {
+  std::vector<Eigen::Vector3f> local;
+  test::addBoxSurface(local, -size / 2, size / 2, spacing);
+  const Eigen::Isometry3d T = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
+  for (const auto& p : local) out.push_back((T * p.cast<double>()).cast<float>());
+}
+
+struct Result {
+  ClearanceTimeline timeline;
+  std::vector<InterferenceEvent> events;
+};
+
+TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
+  RobotLoadOptions lo;
+  lo.load_visual = false;
+  const RobotModel robot = loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf", lo);
+  const Program program = loadProgram(test::sourceDir() / "scenarios/demo/programs/weld_fixture.yaml", robot);
+  const TimedProgram timed = planProgram(program, robot);
+  std::vector<Eigen::Vector3f> points;
+  // scenarios/demo/cell.yaml: fixture_table (1.2 x 0.8, top at 0.85) and fixture_part (0.6 x 0.35 x
+  // 0.25 on it), both at (2.1, 0.6) turned 15 deg.
+  addTurnedBox(points, {2.1, 0.6, 0.835}, {1.2, 0.8, 0.03}, 15.0, 0.01);
+  addTurnedBox(points, {2.1, 0.6, 0.975}, {0.6, 0.35, 0.25}, 15.0, 0.008);
+  DistanceFieldParams fp;
+  fp.voxel_m = 0.015;
+  fp.truncation_m = 0.3;
+  const EnvironmentDistanceField field(points, fp);
+  SceneDescription desc;
+  desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
+  CollisionScene scene(desc, &field);
+
+  SceneMotion motion;
+  Eigen::VectorXd vmax = Eigen::VectorXd::Zero(robot.dof());
+  for (const TimedStep& s : timed.steps) {
+    if (s.profile.cruise_end_s > 0) vmax = vmax.cwiseMax(s.profile.delta.cwiseAbs() / s.profile.cruise_end_s);
+  }
+  motion.joint_speed_max.push_back(vmax * (1 + 1e-9));
+  const SceneStateAt at = [&](double t) {
+    SceneState s;
+    s.q.push_back(timed.position(t));
+    return s;
+  };
+  const double margin = 0.05, tolerance = 0.02;
+  auto run = [&](bool exhaustive, double t0, double t1) {
+    ClearanceSamplingParams p;
+    p.tolerance_m = tolerance;
+    p.safety_margin_m = margin;
+    p.exhaustive = exhaustive;
+    Result r;
+    r.timeline = sampleClearance(scene, at, t0, t1, motion, p);
+    const DistanceMethod method = exhaustive ? DistanceMethod::kExact : DistanceMethod::kFast;
+    InterferenceParams ip;
+    ip.safety_margin_m = margin;
+    r.events = findInterferenceEvents(r.timeline, scene, [&](int pair, double t) {
+      scene.setState(at(t));
+      return scene.clearance(pair, method, INFINITY);
+    }, ip);
+    return r;
+  };
+  // The whole program on the fast path, then both methods on the half second around its deepest event
+  // (the reference is too slow for the whole program in a test).
+  const Result whole = run(false, 0.0, timed.duration());
+  ASSERT_FALSE(whole.events.empty()) << "the scenario must produce events to compare";
+  double t_worst = whole.events[0].time_of_min_s, worst = whole.events[0].min_clearance_m;
+  for (const auto& e : whole.events) {
+    if (e.min_clearance_m < worst) worst = e.min_clearance_m, t_worst = e.time_of_min_s;
+  }
+  const double w0 = std::max(0.0, t_worst - 0.25), w1 = std::min(timed.duration(), t_worst + 0.25);
+  const Result fast = run(false, w0, w1);
+  const Result reference = run(true, w0, w1);
+  ASSERT_FALSE(reference.events.empty());
+  EXPECT_LT(fast.timeline.times_s.size(), reference.timeline.times_s.size());
+  for (const InterferenceEvent& r : reference.events) {
+    const InterferenceEvent* match = nullptr;
+    for (const InterferenceEvent& f : fast.events) {
+      if (f.pair == r.pair && f.start_s <= r.end_s + 1e-9 && f.end_s >= r.start_s - 1e-9) match = &f;
+    }
+    ASSERT_NE(match, nullptr) << "missed: " << r.a.name << " - " << r.b.name << " at " << r.time_of_min_s;
+    EXPECT_EQ(match->kind, r.kind) << r.a.name << " - " << r.b.name;
+    // Near misses: the minimum within 1 mm. Collisions (points through a link surface) are found
+    // by both, but their depth is only known to about one surface-sample gap (candidates reach
+    // that deep), so it is not compared.
+    if (r.kind == InterferenceKind::kNearMiss) {
+      EXPECT_NEAR(match->min_clearance_m, r.min_clearance_m, 1e-3) << r.a.name << " - " << r.b.name;
+    } else {
+      EXPECT_LE(match->min_clearance_m, 0.0);
+    }
+  }
+  for (const InterferenceEvent& f : fast.events) {
+    bool seen = false;
+    for (const InterferenceEvent& r : reference.events) {
+      seen = seen || (f.pair == r.pair && f.start_s <= r.end_s + 1e-9 && f.end_s >= r.start_s - 1e-9);
+    }
+    // Only a dip that stays within the tolerance of the margin may be seen by one method alone.
+    if (!seen) EXPECT_GT(f.min_clearance_m, margin - tolerance) << f.a.name << " - " << f.b.name;
+  }
+}
+
+}  // namespace
+}  // namespace twin
