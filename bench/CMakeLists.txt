@@ -39,3 +39,15 @@ twin_add_bench(harness_segmentation_bench harness_segmentation_bench.cpp LIBS tw
 
 # Colored ICP against plain point-to-plane ICP: time and pose error side by side (flat board; optional board scene).
 twin_add_bench(colored_icp_bench colored_icp_bench.cpp LIBS twin_reconstruction twin_core nlohmann_json::nlohmann_json)
+
+# Dynamic harness reconstruction on synthesized cells: stage times and accuracy, against CGAL's mean curvature skeleton.
+twin_add_bench(harness_reconstruction_bench harness_reconstruction_bench.cpp LIBS twin_reconstruction twin_core CGAL::CGAL nlohmann_json::nlohmann_json)
+
+# Ropes along a program: simulated seconds per wall second, two 100-node ropes on a six-axis robot.
+twin_add_bench(rope_program_bench rope_program_bench.cpp LIBS twin_sim twin_core)
+
+# Branched harness reconstruction (Reeb graph, SAT boxes, Dijkstra tree, union mesh) on a synthesized cell's branched harnesses.
+twin_add_bench(branched_harness_bench branched_harness_bench.cpp LIBS twin_reconstruction twin_core nlohmann_json::nlohmann_json)
+
+# Environment clearance: our distance field against FCL's octree distance, and the whole check in program seconds per wall second.
+twin_add_bench(clearance_bench clearance_bench.cpp LIBS twin_collision twin_core fcl octomap)

@@ -17,7 +17,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
-std::vector<CommandSpec> allCommands() { return {infoCommand(), convertCommand(), synthCommand(), evalCommand(), fitCommand(), cablesCommand(), segmentCommand()}; }
+std::vector<CommandSpec> allCommands() { return {infoCommand(), convertCommand(), synthCommand(), evalCommand(), fitCommand(), cablesCommand(), segmentCommand(), buildCommand(), simulateCommand(), checkCommand(), demoCommand()}; }
 
 void applyLogLevel(const std::string& level) {
   const auto parsed = spdlog::level::from_str(level);

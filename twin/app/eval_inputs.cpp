@@ -70,7 +70,10 @@ HarnessRecord readHarness(const JsonAt& h, HarnessSource source, const std::file
   if (out.kind != "static" && out.kind != "dynamic") h["kind"].fail("\"static\" or \"dynamic\"");
   out.branched = h["branched"].boolean();
   const JsonAt branches = h["branches"];
-  if (branches.size() == 0) branches.fail("at least one branch");
+  // A twin's harness without branches was not reconstructed (its reason is in `failure`) or is a
+  // static piece described by its hull only: it has no centerline to be scored by (the caller
+  // leaves it out). The truth always has one.
+  if (branches.size() == 0 && source == HarnessSource::kTruth) branches.fail("at least one branch");
   for (std::size_t i = 0; i < branches.size(); ++i) out.branches.push_back(readBranch(branches[i]));
   out.ends = countPoints(h["ends"]);
   out.junctions = countPoints(h["junctions"]);
@@ -109,11 +112,11 @@ HarnessFile readHarnessFile(const std::filesystem::path& file, HarnessSource sou
     out.harnesses.emplace();
     std::set<std::int64_t> ids;
     for (std::size_t i = 0; i < list->size(); ++i) {
-      out.harnesses->push_back(readHarness((*list)[i], source, file.parent_path()));
-      if (!ids.insert(out.harnesses->back().id).second) {
-        (*list)[i]["id"].fail("a harness id not used before in the file",
-                              std::to_string(out.harnesses->back().id) + " again");
+      HarnessRecord h = readHarness((*list)[i], source, file.parent_path());
+      if (!ids.insert(h.id).second) {
+        (*list)[i]["id"].fail("a harness id not used before in the file", std::to_string(h.id) + " again");
       }
+      if (!h.branches.empty()) out.harnesses->push_back(std::move(h));
     }
   }
   if (source == HarnessSource::kTwin) {

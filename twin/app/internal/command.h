@@ -32,5 +32,9 @@ CommandSpec evalCommand();
 CommandSpec fitCommand();
 CommandSpec cablesCommand();
 CommandSpec segmentCommand();
+CommandSpec buildCommand();
+CommandSpec simulateCommand();
+CommandSpec checkCommand();
+CommandSpec demoCommand();
 
 }  // namespace twin::app

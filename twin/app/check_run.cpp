@@ -1,0 +1,178 @@
+#include "twin/app/internal/check_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "twin/core/error.h"
+#include "twin/core/kinematics.h"
+
+namespace twin::app {
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Where the robots and ropes go during the program (link mesh boxes at a fine sweep), padded: the
+// distance field only needs to be exact there.
+Eigen::AlignedBox3d workspace(const CheckRun& run) {
+  Eigen::AlignedBox3d box;
+  const CheckInputs& in = run.inputs;
+  const double duration = in.motion.duration_s;
+  const int steps = std::max(1, int(std::ceil(duration / 0.02)));
+  for (std::size_t r = 0; r < in.robots.size(); ++r) {
+    const CheckRobot& robot = in.robots[r];
+    const bool moving = int(r) == in.motion.robot;
+    for (int k = 0; k <= (moving ? steps : 0); ++k) {
+      const double t = duration * double(k) / double(steps);
+      const auto T = forwardKinematics(robot.model, robot.T_world_base, moving ? in.motion.position(t) : robot.q_scan);
+      for (std::size_t l = 0; l < robot.model.links.size(); ++l) {
+        const Mesh& mesh = robot.model.links[l].collision.mesh;
+        if (mesh.empty()) continue;
+        const Eigen::AlignedBox3d b = mesh.bounds();
+        for (int c = 0; c < 8; ++c) box.extend(T[l] * b.corner(Eigen::AlignedBox3d::CornerType(c)));
+      }
+    }
+  }
+  for (const CheckRope& rope : in.ropes.ropes) {
+    for (const auto& state : rope.positions) {
+      for (const auto& p : state) box.extend(p);
+    }
+  }
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(0.1);
+  return Eigen::AlignedBox3d(box.min() - pad, box.max() + pad);
+}
+
+}  // namespace
+
+SceneState CheckRun::stateAt(double t) const {
+  SceneState s;
+  for (std::size_t r = 0; r < inputs.robots.size(); ++r) {
+    s.q.push_back(int(r) == inputs.motion.robot ? inputs.motion.position(t) : inputs.robots[r].q_scan);
+  }
+  for (std::size_t i = 0; i < inputs.ropes.ropes.size(); ++i) s.rope_nodes.push_back(inputs.ropes.at(i, t));
+  return s;
+}
+
+CheckRun runCheck(const CheckOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!(options.tolerance_m > 0.0 && options.tolerance_m < 1.0)) {
+    throw InputError("command line", "--tolerance", "tolerance", "a sampling tolerance in (0, 1) m",
+                     std::to_string(options.tolerance_m));
+  }
+  if (!(options.voxel_m > 0.0 && options.voxel_m < 1.0)) {
+    throw InputError("command line", "--voxel", "voxel", "a voxel size in (0, 1) m", std::to_string(options.voxel_m));
+  }
+  CheckRun run;
+  run.options = options;
+  run.inputs = loadCheckInputs(options.twin_dir, options.program, options.ropes_file,
+                               options.simulate_ropes);
+  CheckInputs& in = run.inputs;
+  run.safety_margin_m = in.twin.safety_margin_m;
+
+  // The scene: the program's robot by its own link names, the others prefixed.
+  SceneDescription desc;
+  for (std::size_t r = 0; r < in.robots.size(); ++r) {
+    SceneRobot robot;
+    robot.name = in.robots[r].name;
+    robot.model = in.robots[r].model;
+    robot.T_world_base = in.robots[r].T_world_base;
+    robot.name_prefix = int(r) == in.motion.robot ? "" : robot.name + "/";
+    desc.robots.push_back(std::move(robot));
+  }
+  auto prefixOf = [&](const std::string& robot) {
+    for (std::size_t r = 0; r < in.robots.size(); ++r) {
+      if (in.robots[r].name == robot) return desc.robots[r].name_prefix;
+    }
+    return std::string();
+  };
+  for (const TwinHarness& h : in.twin.harnesses) {
+    if (h.kind != "static") continue;
+    const std::string name = prefixOf(h.robot) + "harness_" + std::to_string(h.id);
+    for (const std::string& l : h.parent_links) desc.allowed.emplace_back(name, prefixOf(h.robot) + l);
+    if (!h.frame.link.empty()) desc.allowed.emplace_back(name, prefixOf(h.robot) + h.frame.link);
+  }
+  const std::string motion_prefix = desc.robots[std::size_t(in.motion.robot)].name_prefix;
+  for (const CheckRope& rope : in.ropes.ropes) {
+    RopeSpec spec;
+    spec.name = rope.name;
+    spec.radius_m = rope.radius_m;
+    if (!rope.clamp_links.empty() && !rope.clamp_links.front().empty()) spec.first_allowed.push_back(motion_prefix + rope.clamp_links.front());
+    if (rope.clamp_links.size() > 1 && !rope.clamp_links.back().empty()) spec.last_allowed.push_back(motion_prefix + rope.clamp_links.back());
+    // End segments covering rope_clamp_free_m of arc length at the first state.
+    double arc = 0.0;
+    int segments = 0;
+    const auto& first = rope.positions.front();
+    while (segments + 1 < int(first.size()) && arc < options.rope_clamp_free_m) {
+      arc += (first[std::size_t(segments) + 1] - first[std::size_t(segments)]).norm();
+      ++segments;
+    }
+    spec.end_segments = std::max(1, segments);
+    desc.ropes.push_back(std::move(spec));
+  }
+
+  auto t_field = std::chrono::steady_clock::now();
+  DistanceFieldParams fp;
+  fp.voxel_m = options.voxel_m;
+  fp.truncation_m = 0.3;
+  fp.region = workspace(run);
+  run.field = std::make_unique<EnvironmentDistanceField>(in.environment, fp);
+  run.field_seconds = seconds(t_field);
+  run.scene = std::make_unique<CollisionScene>(std::move(desc), run.field.get());
+
+  SceneMotion motion;
+  for (std::size_t r = 0; r < in.robots.size(); ++r) {
+    motion.joint_speed_max.push_back(int(r) == in.motion.robot ? in.motion.joint_speed_max
+                                                               : Eigen::VectorXd::Zero(in.robots[r].model.dof()));
+  }
+  motion.rope_node_speed_max = in.ropes.node_speed_max;
+  ClearanceSamplingParams sp;
+  sp.tolerance_m = options.tolerance_m;
+  sp.safety_margin_m = run.safety_margin_m;
+  sp.exact_band_m = options.exact_band_m;
+  sp.exhaustive = options.exhaustive;
+  const auto t_sampling = std::chrono::steady_clock::now();
+  const SceneStateAt state_at = [&run](double t) { return run.stateAt(t); };
+  try {
+    run.timeline = sampleClearance(*run.scene, state_at, 0.0, in.motion.duration_s, motion, sp);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(in.motion.source, "program", "duration", "a program the check can sample", e.what());
+  }
+  const DistanceMethod method = options.exhaustive ? DistanceMethod::kExact : DistanceMethod::kFast;
+  const ExactClearanceAt exact_at = [&](int pair, double t) {
+    run.scene->setState(run.stateAt(t));
+    return run.scene->clearance(pair, method, std::numeric_limits<double>::infinity());
+  };
+  InterferenceParams ip;
+  ip.safety_margin_m = run.safety_margin_m;
+  run.events = findInterferenceEvents(run.timeline, *run.scene, exact_at, ip);
+  run.sampling_seconds = seconds(t_sampling);
+
+  // The worst moment: the lowest event minimum, else the lowest sampled clearance.
+  run.min_clearance_m = std::numeric_limits<double>::infinity();
+  for (const InterferenceEvent& e : run.events) {
+    if (e.min_clearance_m < run.min_clearance_m) {
+      run.min_clearance_m = e.min_clearance_m;
+      run.time_of_min_s = e.time_of_min_s;
+      run.pair_of_min = e.pair;
+      run.at_min = {e.min_clearance_m, e.witness_a, e.witness_b, true, e.min_clearance_m};
+    }
+  }
+  if (run.events.empty()) {
+    for (std::size_t p = 0; p < run.timeline.at_min.size(); ++p) {
+      if (run.timeline.at_min[p].clearance < run.min_clearance_m) {
+        run.min_clearance_m = run.timeline.at_min[p].clearance;
+        run.time_of_min_s = run.timeline.time_of_min_s[p];
+        run.pair_of_min = int(p);
+        run.at_min = run.timeline.at_min[p];
+      }
+    }
+  }
+  run.pass = run.events.empty();
+  run.scene->setState(run.stateAt(run.time_of_min_s));
+  run.total_seconds = seconds(start);
+  return run;
+}
+
+}  // namespace twin::app

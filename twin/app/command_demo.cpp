@@ -1,0 +1,190 @@
+// `twin demo [--out DIR]`: the whole product on the embedded demo cell, end to end — the virtual
+// laser scanner scans scenarios/demo (DIR/scan: scans, truth, cell.yaml), `twin build` makes the
+// twin from those scans alone (DIR/twin), `twin check` runs the cell's taught program against it
+// (DIR/check: report.json, clearance.csv, report.html) and `twin eval` scores the twin against the
+// scanner's truth (DIR/eval.json). Prints the path of report.html and three lines: what the twin
+// holds and how close it is to the truth, the program's verdict, and the time of each step.
+//
+// Each step is the same `twin` subcommand a user would run (runTwin with its arguments), so the
+// demo exercises exactly the shipped path. A step that fails stops the demo with its exit status;
+// a fit that did not converge (build exits 1) is reported and the demo goes on, since the twin is
+// still written and says so.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "twin/app/cli.h"
+#include "twin/app/internal/command.h"
+#include "twin/core/error.h"
+
+namespace twin::app {
+namespace {
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+struct DemoOptions {
+  std::string out = "out/demo";
+  std::string cell;     // default: scenarios/demo/cell.yaml (working folder, then the source tree)
+  std::string program;  // default: the twin's first program
+};
+
+fs::path defaultCell() {
+  const fs::path here = fs::path("scenarios") / "demo" / "cell.yaml";
+  if (fs::is_regular_file(here)) return here;
+  return fs::path(TWIN_SCENARIOS_DIR) / "demo" / "cell.yaml";
+}
+
+// Runs one `twin` subcommand in this process; returns its exit status.
+int runStep(const std::vector<std::string>& args) {
+  std::vector<std::string> words = {"twin", "--quiet"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  return runTwin(int(words.size()), argv.data());
+}
+
+Json readJson(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InternalError("twin demo: " + file.string() + " was not written by the step before");
+  std::ostringstream s;
+  s << in.rdbuf();
+  try {
+    return Json::parse(s.str());
+  } catch (const Json::exception& e) {
+    throw InternalError("twin demo: " + file.string() + " is not JSON: " + e.what());
+  }
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// "r1 at 0.01 deg max joint error, 0.2 mm base; 3 harnesses (2 dynamic), radius +1.2 %"
+std::string twinLine(const Json& twin, const Json& eval) {
+  std::ostringstream line;
+  std::size_t harnesses = 0, dynamic = 0, rebuilt = 0;
+  for (const Json& h : twin.value("harnesses", Json::array())) {
+    ++harnesses;
+    dynamic += h.value("kind", "") == "dynamic" ? 1 : 0;
+    rebuilt += h.value("reconstructed", false) ? 1 : 0;
+  }
+  const Json robots = eval.contains("fit") ? eval["fit"].value("robots", Json::array()) : Json::array();
+  for (const Json& r : robots) {
+    line << r.value("name", "?");
+    if (r.contains("joint_error_deg") && r["joint_error_deg"].contains("max")) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, " fitted to %.3f deg max joint error and %.1f mm base, ",
+                    r["joint_error_deg"]["max"].get<double>(), r.value("base_translation_error_mm", 0.0));
+      line << buf;
+    } else {
+      line << " fitted, ";
+    }
+  }
+  line << harnesses << " harnesses (" << dynamic << " dynamic), " << rebuilt << " reconstructed";
+  double radius = 0.0, centre = 0.0;
+  std::size_t matched = 0;
+  for (const Json& h : eval.value("harnesses", Json::array())) {
+    if (!h.contains("radius_error_rel") || !h.contains("centerline_error_over_radius")) continue;
+    radius += h["radius_error_rel"].value("mean", 0.0);
+    centre += h["centerline_error_over_radius"].value("mean", 0.0);
+    ++matched;
+  }
+  if (matched > 0) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "; radius error %+.1f %%, centerline %.2f radii (mean over %zu)",
+                  100.0 * radius / double(matched), centre / double(matched), matched);
+    line << buf;
+  }
+  return line.str();
+}
+
+// "weld_fixture: 12.4 s, verdict fail: 1 collision, 2 near misses, min clearance -3.0 mm (rope elbow_loop / fixture_table)"
+std::string checkLine(const Json& report) {
+  std::size_t collisions = 0, near = 0;
+  const Json* worst = nullptr;
+  for (const Json& e : report.value("events", Json::array())) {
+    (e.value("kind", "") == "collision" ? collisions : near) += 1;
+    if (!worst || e.value("min_clearance_m", 0.0) < worst->value("min_clearance_m", 0.0)) worst = &e;
+  }
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "program %s: %.1f s, verdict %s: %zu collisions, %zu near misses, min clearance %.1f mm",
+                report.value("program", "?").c_str(), report.value("duration_s", 0.0),
+                report.value("verdict", "?").c_str(), collisions, near, 1e3 * report.value("min_clearance_m", 0.0));
+  std::string line = buf;
+  if (worst) {
+    auto side = [](const Json& s) { return s.value("kind", "?") + " " + s.value("name", "?"); };
+    line += " (" + side((*worst)["a"]) + " / " + side((*worst)["b"]) + ")";
+  }
+  return line;
+}
+
+int runDemo(const DemoOptions& o, const GlobalOptions& global) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path out(o.out);
+  const fs::path cell = o.cell.empty() ? defaultCell() : fs::path(o.cell);
+  const fs::path scan = out / "scan", twin = out / "twin", check = out / "check";
+  auto say = [&](const char* what) {
+    if (!global.quiet) std::fprintf(stderr, "twin demo: %s\n", what);
+  };
+
+  say("scanning the demo cell with the virtual laser scanner");
+  if (int s = runStep({"synth", cell.string(), "--out", scan.string()}); s != 0) return s;
+  const double t_synth = seconds(t0);
+
+  say("building the twin from the scans (fit, segmentation, reconstruction, export)");
+  const int build_status = runStep({"build", (scan / "cell.yaml").string(), "--out", twin.string()});
+  if (build_status != 0 && build_status != 1) return build_status;
+  const double t_build = seconds(t0) - t_synth;
+
+  const Json twin_json = readJson(twin / "twin.json");
+  std::string program = o.program;
+  if (program.empty()) {
+    const Json programs = twin_json.value("programs", Json::array());
+    if (programs.empty()) {
+      throw InputError(cell.string(), "programs", "programs", "at least one taught program to check", "none");
+    }
+    program = programs[0].value("name", "");
+  }
+  say("checking the taught program against the twin (robot, harnesses, ropes, environment)");
+  if (int s = runStep({"check", twin.string(), "--program", program, "--out", check.string()}); s != 0) return s;
+  const double t_check = seconds(t0) - t_synth - t_build;
+
+  say("scoring the twin against the scanner's truth");
+  if (int s = runStep({"eval", twin.string(), "--truth", (scan / "truth").string(), "--json", (out / "eval.json").string()});
+      s != 0) {
+    return s;
+  }
+  const Json eval = readJson(out / "eval.json");
+  const Json report = readJson(check / "report.json");
+
+  std::printf("%s\n", (check / "report.html").string().c_str());
+  std::printf("twin: %s%s\n", twinLine(twin_json, eval).c_str(),
+              build_status == 1 ? " (the fit did not converge: see twin/fit.json)" : "");
+  std::printf("check: %s\n", checkLine(report).c_str());
+  std::printf("time: %.1f s (scan %.1f, build %.1f, check %.1f, eval %.1f)\n", seconds(t0), t_synth, t_build, t_check,
+              seconds(t0) - t_synth - t_build - t_check);
+  return build_status;
+}
+
+}  // namespace
+
+CommandSpec demoCommand() {
+  return {"demo", "Scan the demo cell, build its twin, check its program, print the report's path and a summary",
+          [](CLI::App& sub, const GlobalOptions& global) -> CommandRunner {
+            auto o = std::make_shared<DemoOptions>();
+            sub.add_option("--out", o->out, "Folder for everything the demo writes (default out/demo)");
+            sub.add_option("--cell", o->cell, "Another virtual cell instead of scenarios/demo/cell.yaml");
+            sub.add_option("--program", o->program, "The program to check (default: the cell's first)");
+            return [o, &global] { return runDemo(*o, global); };
+          }};
+}
+
+}  // namespace twin::app

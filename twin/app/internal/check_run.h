@@ -1,0 +1,53 @@
+// `twin check` without the command line: load the twin, build the collision scene, sample the
+// clearances along the program, find the events (collision/). check_report.h writes the files.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "collision/clearance_sampling.h"
+#include "collision/collision_scene.h"
+#include "collision/environment_distance_field.h"
+#include "collision/interference_events.h"
+#include "twin/app/internal/check_inputs.h"
+
+namespace twin::app {
+
+struct CheckOptions {
+  std::string twin_dir;
+  std::string program;
+  std::string out_dir;
+  std::string ropes_file;
+  bool exhaustive = false;
+  bool fail_on_interference = false;
+  bool simulate_ropes = true;
+  double tolerance_m = 0.005;
+  double voxel_m = 0.015;
+  double exact_band_m = 0.02;
+  double rope_clamp_free_m = 0.05;  // rope arc length at each end allowed to touch its clamp link
+  bool quiet = false;
+};
+
+struct CheckRun {
+  CheckOptions options;
+  CheckInputs inputs;
+  std::unique_ptr<EnvironmentDistanceField> field;
+  std::unique_ptr<CollisionScene> scene;
+  ClearanceTimeline timeline;
+  std::vector<InterferenceEvent> events;
+  double safety_margin_m = 0.05;
+  double min_clearance_m = 0.0;  // infinity when nothing is checked
+  double time_of_min_s = 0.0;
+  int pair_of_min = -1;
+  PairClearance at_min;
+  bool pass = true;
+  double field_seconds = 0.0, sampling_seconds = 0.0, total_seconds = 0.0;  // wall, diagnostic
+
+  SceneState stateAt(double t) const;
+};
+
+// Throws InputError for bad input (naming file and place).
+CheckRun runCheck(const CheckOptions& options);
+
+}  // namespace twin::app
