@@ -77,17 +77,15 @@ int run(const std::string& args, const fs::path& err) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// ctest runs every case as its own process, in parallel: each writes its own twin folder.
 class CheckCommand : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    root_ = fs::temp_directory_path() / "twin_tests" / "CheckCommand";
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+  void SetUp() override {
+    root_ = test::scratchDir();
     writeTwin(root_ / "twin");
   }
-  static fs::path root_;
+  fs::path root_;
 };
-fs::path CheckCommand::root_;
 
 TEST_F(CheckCommand, WritesTheReportWithTheContractKeys) {
   const fs::path out = root_ / "out", err = root_ / "err1.txt";
