@@ -102,7 +102,8 @@ EnvironmentBoxesResult environmentBoxes(const std::vector<Eigen::Vector3f>& poin
   // 3. Equal rectangles of consecutive layers: boxes.
   struct Block { std::int64_t x0, x1, y0, y1, z0, z1; };
   std::vector<Block> blocks, open;
-  for (auto& [z, rects] : layers) {
+  for (auto& [layer_z, rects] : layers) {
+    const std::int64_t z = layer_z;  // a plain variable: clang 14 cannot capture structured bindings
     std::vector<Block> next;
     for (const Rect& r : rects) {
       auto it = std::find_if(open.begin(), open.end(), [&](const Block& b) {
