@@ -5,5 +5,4 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 build_dir=${TWIN_BUILD_DIR:-build}
-# The "slow" label (tests/*/*_slow_test.cpp) runs for many minutes: `ctest --test-dir build -L slow`.
-ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 600 -LE slow
+ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)" --timeout 600

@@ -19,14 +19,8 @@ function(twin_add_tests folder lib)
     add_executable(${_name} ${_t})
     target_link_libraries(${_name} PRIVATE ${lib} twin_test_support)
     add_dependencies(${_name} twin)  # end-to-end tests (and those that synthesize cells) run it
-    # *_slow_test.cpp: acceptance checks that run for many minutes (label "slow"; scripts/test.sh
-    # leaves them out, `ctest -L slow` runs them).
-    set(_labels ${folder})
-    if(_name MATCHES "_slow_test$")
-      list(APPEND _labels slow)
-    endif()
     gtest_discover_tests(${_name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "${_labels}")
+      PROPERTIES LABELS ${folder})
   endforeach()
 endfunction()
 

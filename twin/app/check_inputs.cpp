@@ -35,6 +35,19 @@ std::vector<Eigen::Vector3d> CheckRopes::at(std::size_t rope, double t) const {
   return out;
 }
 
+double fastestNodeSpeed(const CheckRopes& ropes) {
+  double fastest = 0.0;
+  for (const CheckRope& rope : ropes.ropes) {
+    for (std::size_t k = 1; k < rope.positions.size(); ++k) {
+      const double dt = ropes.times_s[k] - ropes.times_s[k - 1];
+      for (std::size_t i = 0; i < rope.positions[k].size(); ++i) {
+        fastest = std::max(fastest, (rope.positions[k][i] - rope.positions[k - 1][i]).norm() / dt);
+      }
+    }
+  }
+  return fastest;
+}
+
 CheckRopes readRopesJson(const fs::path& file) {
   const nlohmann::ordered_json doc = readJsonFile(file);
   const JsonAt root(doc, file.string());
@@ -77,14 +90,7 @@ CheckRopes readRopesJson(const fs::path& file) {
     rope.bend_radius_limit_m = out.bend_radius_limit_m;
     out.ropes.push_back(std::move(rope));
   }
-  for (const CheckRope& rope : out.ropes) {
-    for (std::size_t k = 1; k < rope.positions.size(); ++k) {
-      const double dt = out.times_s[k] - out.times_s[k - 1];
-      for (std::size_t i = 0; i < rope.positions[k].size(); ++i) {
-        out.node_speed_max = std::max(out.node_speed_max, (rope.positions[k][i] - rope.positions[k - 1][i]).norm() / dt);
-      }
-    }
-  }
+  out.node_speed_max = fastestNodeSpeed(out);
   return out;
 }
 

@@ -51,14 +51,7 @@ CheckRopes simulate(const CheckInputs& in) {
     rope.bend_radius_limit_m = t.bend_radius_limit_m;
     out.ropes.push_back(std::move(rope));
   }
-  for (const CheckRope& rope : out.ropes) {
-    for (std::size_t k = 1; k < rope.positions.size(); ++k) {
-      const double dt = out.times_s[k] - out.times_s[k - 1];
-      for (std::size_t i = 0; i < rope.positions[k].size(); ++i) {
-        out.node_speed_max = std::max(out.node_speed_max, (rope.positions[k][i] - rope.positions[k - 1][i]).norm() / dt);
-      }
-    }
-  }
+  out.node_speed_max = fastestNodeSpeed(out);
   return out;
 }
 

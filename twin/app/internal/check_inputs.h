@@ -84,4 +84,7 @@ CheckInputs loadCheckInputsBase(const std::filesystem::path& twin_dir, const std
 // ropes.json as `twin simulate` writes it (docs/files.md); nodes checked against radius_m.
 CheckRopes readRopesJson(const std::filesystem::path& file);
 
+// The fastest rope node between consecutive states (m/s): the ropes' part of the sampling step.
+double fastestNodeSpeed(const CheckRopes& ropes);
+
 }  // namespace twin::app
