@@ -5,6 +5,8 @@
 #include "twin/core/mesh_io.h"
 
 #include <assimp/BaseImporter.h>
+#include <assimp/IOStream.hpp>
+#include <assimp/IOSystem.hpp>
 #include <assimp/importerdesc.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -29,6 +31,31 @@
 namespace twin {
 namespace fs = std::filesystem;
 namespace {
+
+// assimp's file system while it parses the mesh that we read into memory: every other file it asks
+// for (materials, textures, external buffers) is refused and written down. assimp's default would
+// open any path the file names, relative to the working folder.
+class NoOtherFiles final : public Assimp::IOSystem {
+ public:
+  explicit NoOtherFiles(std::vector<std::string>* asked) : asked_(asked) {}
+  bool Exists(const char* file) const override {
+    note(file);
+    return false;
+  }
+  char getOsSeparator() const override { return '/'; }
+  Assimp::IOStream* Open(const char* file, const char* /*mode*/) override {
+    note(file);
+    return nullptr;
+  }
+  void Close(Assimp::IOStream* stream) override { delete stream; }
+
+ private:
+  void note(const char* file) const {
+    const std::string name = file ? file : "";
+    if (std::find(asked_->begin(), asked_->end(), name) == asked_->end()) asked_->push_back(name);
+  }
+  std::vector<std::string>* asked_;
+};
 
 enum class ImportFormat { kStl, kCollada, kObj, kPly, kGlb };
 
@@ -497,6 +524,8 @@ MeshImportResult importMesh(const fs::path& file, const MeshImportOptions& optio
     importer.UnregisterLoader(imp);
     delete imp;
   }
+  // Owned by the importer; ReadFileFromMemory puts its in-memory file in front of it.
+  importer.SetIOHandler(new NoOtherFiles(&result.references_not_read));
   // Keep <up_axis> out (URDF origins already compensate); the unit stays in the root transform.
   importer.SetPropertyInteger(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
   // assimp 5.2.5's OBJ parser takes a UTF-8 BOM for part of the first keyword (and so loses the

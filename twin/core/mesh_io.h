@@ -24,6 +24,10 @@ struct MeshImportResult {
   Mesh mesh;
   double unit_scale = 1.0;         // metres per file unit that was applied
   std::size_t degenerate_dropped = 0;
+  // Other files the mesh named (an OBJ's mtllib, a texture, a glTF buffer uri), none of them
+  // read: geometry never needs them, and a mesh from elsewhere must not make us open
+  // `mtllib ../../../etc/passwd`. In the order assimp asked for them.
+  std::vector<std::string> references_not_read;
 };
 
 // Format by extension: .stl (ASCII or binary), .dae, .obj, .ply, .glb (glTF 2). Vertices at the same
@@ -32,6 +36,7 @@ struct MeshImportResult {
 // Throws InputError naming the file on a missing/unreadable file, an unknown format, a mesh with no
 // triangles, NaN/Inf vertices or out-of-range face indices, or a binary STL whose size is not 84+50n.
 // OBJ is checked line by line first: a face index 0 or beyond the vertices names its line.
+// Only `file` itself is read; files it references are listed in references_not_read.
 MeshImportResult importMesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
 
 enum class MeshFileFormat { kStlBinary, kObj, kPlyBinary, kGlb };
