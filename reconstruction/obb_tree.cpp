@@ -68,6 +68,13 @@ ObbTree buildObbTree(const std::vector<Eigen::Vector3d>& points, const std::vect
                      const ObbTreeParams& params) {
   ObbTree tree;
   if (indices.empty()) return tree;
+  int min_points = std::max(params.min_points, 1);
+  if (params.adapt_min_points_to_density) {
+    const OrientedBox root = fitOrientedBox(points, indices);
+    const double per_box = double(indices.size()) * params.max_length_m / std::max(root.length(), params.max_length_m);
+    min_points = std::min(min_points, std::max(params.min_points_floor, int(0.5 * per_box)));
+  }
+  tree.min_points_used = min_points;
   // Algorithm 1 lines 5-17: a queue of subsets, breadth first.
   std::deque<std::pair<std::vector<std::size_t>, int>> queue;
   queue.emplace_back(indices, 0);
@@ -77,7 +84,7 @@ ObbTree buildObbTree(const std::vector<Eigen::Vector3d>& points, const std::vect
     OrientedBox box = fitOrientedBox(points, std::move(subset));
     box.depth = depth;
     ++tree.boxes;
-    const bool leaf = box.point_indices.size() < std::size_t(std::max(params.min_points, 1)) ||
+    const bool leaf = box.point_indices.size() < std::size_t(min_points) ||
                       box.length() < params.max_length_m || depth >= params.max_depth;
     if (!leaf) {
       // Line 14: the plane through the mean perpendicular to e1.

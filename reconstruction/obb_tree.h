@@ -38,12 +38,21 @@ struct ObbTreeParams {
   int min_points = 128;        // N_min (paper Table 5)
   double max_length_m = 0.10;  // L_max (paper Table 5)
   int max_depth = 48;          // a guard only; the L_max rule ends recursion long before
+  // N_min is the paper's count for its scan density (thousands of points per metre of harness).
+  // On a sparser scan (one far station, occlusion) a box of L_max holds fewer than N_min points,
+  // so the count rule, not L_max, would end the splitting and leave a few long boxes whose centres
+  // cut the harness's bends. With this set, N_min is lowered to half the points an L_max-long box
+  // holds at the segment's density (points per metre along the root box's e1, which is at most
+  // the harness length, so the density is never underestimated), never below min_points_floor.
+  bool adapt_min_points_to_density = true;
+  int min_points_floor = 16;  // a covariance of fewer points is not a stable box
 };
 
 struct ObbTree {
   std::vector<OrientedBox> leaves;  // in a deterministic order (breadth-first, lower half first)
   std::size_t boxes = 0;            // all boxes made, inner ones included
   int depth = 0;                    // of the deepest leaf
+  int min_points_used = 0;          // N_min after adapt_min_points_to_density
 };
 
 // Algorithm 1 step 2 on points[indices]. A split that leaves one side empty (all points on the

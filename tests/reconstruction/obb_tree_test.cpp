@@ -80,10 +80,14 @@ TEST(ObbTree, SmallOrShortSubsetsAreLeaves) {
   for (int i = 0; i < 100; ++i) points.emplace_back(0.01 * i, 0.0, 0.0);  // 0.99 m, 100 points
   std::vector<std::size_t> idx(points.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  // Fewer than N_min = 128 points: the root is the only leaf, however long.
-  EXPECT_EQ(buildObbTree(points, idx).leaves.size(), 1u);
+  // The paper's rule as it stands: fewer than N_min = 128 points, the root is the only leaf,
+  // however long.
+  ObbTreeParams paper;
+  paper.adapt_min_points_to_density = false;
+  EXPECT_EQ(buildObbTree(points, idx, paper).leaves.size(), 1u);
   // N_min 8 and L_max 0.1: halving 0.99 m gives leaves between 0.05 and 0.1 m (or < 8 points).
   ObbTreeParams p;
+  p.adapt_min_points_to_density = false;
   p.min_points = 8;
   const ObbTree tree = buildObbTree(points, idx, p);
   EXPECT_GE(tree.leaves.size(), 10u);
@@ -95,6 +99,30 @@ TEST(ObbTree, SmallOrShortSubsetsAreLeaves) {
     EXPECT_EQ(*hi - *lo + 1, leaf.point_indices.size());
   }
   EXPECT_TRUE(buildObbTree(points, {}).leaves.empty());
+}
+
+TEST(ObbTree, SparseScansLowerNMinSoThatLMaxEndsTheSplitting) {
+  // 40 points per metre along a 1.5 m arc (a far, occluded station): an L_max box holds about 4
+  // points, so N_min drops to its floor and L_max, not the count, shapes the leaves.
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 60; ++i) {
+    const double s = 1.5 * i / 59.0;
+    points.emplace_back(std::sin(s), 1.0 - std::cos(s), 0.0);
+  }
+  std::vector<std::size_t> idx(points.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  ObbTreeParams p;
+  p.min_points_floor = 4;
+  const ObbTree tree = buildObbTree(points, idx, p);
+  EXPECT_EQ(tree.min_points_used, 4);
+  EXPECT_GE(tree.leaves.size(), 8u);
+  for (const OrientedBox& leaf : tree.leaves) EXPECT_TRUE(leaf.length() < 0.1 || leaf.point_indices.size() < 4);
+  // Dense (the 6000-point tube above has 5000 points per metre): the paper's N_min stays.
+  std::vector<Eigen::Vector3d> dense;
+  for (int i = 0; i < 6000; ++i) dense.emplace_back(1.2 * i / 5999.0, 0.0, 0.0);
+  std::vector<std::size_t> all(dense.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  EXPECT_EQ(buildObbTree(dense, all).min_points_used, 128);
 }
 
 }  // namespace
