@@ -216,6 +216,7 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
     std::vector<std::size_t> points;
     std::vector<int> clamps;    // tracked: the clamps it leaves and reaches
     double along_limit = -1.0;  // tracked: static when its deflection stays within this (m)
+    bool leftover = false;      // what tracking left of a component that reaches a clamp
   };
   std::vector<Group> groups;
   std::vector<std::size_t> tracked;
@@ -224,7 +225,7 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
     if (facts[c].touches_clamp) {
       tracked.insert(tracked.end(), members[c].begin(), members[c].end());
     } else {
-      groups.push_back({members[c], {}, -1.0});
+      groups.push_back({members[c], {}, -1.0, false});
     }
   }
   if (!tracked.empty()) {
@@ -239,16 +240,25 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
       std::sort(links.begin(), links.end());
       const bool across_links = std::unique(links.begin(), links.end()) - links.begin() > 1;
       const double limit = across_links ? 0.0 : alongLimit(split.rope_radius[r], th, params.harness_diameter_min_m);
-      groups.push_back({std::move(split.ropes[r]), std::move(split.rope_clamps[r]), limit});
+      groups.push_back({std::move(split.ropes[r]), std::move(split.rope_clamps[r]), limit, false});
     }
-    for (auto& left : split.leftovers) groups.push_back({std::move(left), {}, -1.0});
+    // What tracking left over of a component that reaches a clamp is a piece of a harness held by
+    // clamps (past a junction, or where tracking lost it): it is judged by the same own-diameter
+    // rule as the ropes tracked out of those clamps, with the thickest of their radii, rather than
+    // by the threshold for the thickest harness there could be (a piece hanging three diameters
+    // off its link is not lying on it).
+    double thickest = 0.0;
+    for (double r : split.rope_radius) thickest = std::max(thickest, r);
+    const double leftover_limit =
+        split.rope_radius.empty() ? -1.0 : std::max(alongLimit(thickest, th, params.harness_diameter_min_m), 0.0);
+    for (auto& left : split.leftovers) groups.push_back({std::move(left), {}, leftover_limit, true});
   }
 
   std::vector<std::size_t> static_points;
   std::vector<std::int32_t> static_tag, static_component;
   std::vector<double> static_deflection(groups.size(), 0.0);
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    const std::vector<std::size_t>& pts = groups[g].points;
+    std::vector<std::size_t> pts = groups[g].points;
     if (pts.empty()) continue;
     std::vector<double> d;
     d.reserve(pts.size());
@@ -260,13 +270,21 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
     }
     const bool tracked_group = groups[g].along_limit >= 0.0;
     const bool dynamic = tracked_group ? deflection > groups[g].along_limit : deflection > th.deflection_threshold;
+    // A leftover may hold a pack lying on its link and, bridged to it, a harness hanging past it:
+    // only its points beyond the limit hang; the rest lies along the link (static, below).
+    std::vector<std::size_t> lying;
+    if (dynamic && groups[g].leftover) {
+      std::vector<std::size_t> hanging;
+      for (std::size_t i : pts) (nearest.distance[i] > groups[g].along_limit ? hanging : lying).push_back(i);
+      pts = std::move(hanging);
+    }
     if (dynamic) {
       // Sec. 4.3: dynamic, bounded by the clamps where it ends.
       Piece piece;
       piece.segment.kind = HarnessSegment::Kind::kDynamic;
       piece.segment.component = std::int32_t(g);
       piece.segment.deflection_m = deflection;
-      if (tracked_group) {
+      if (!groups[g].clamps.empty()) {  // tracked out of these clamps
         piece.segment.clamps = groups[g].clamps;
       } else {
         std::vector<std::int64_t> at_clamp(result.clamp_planes.size(), 0);
@@ -287,7 +305,8 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
       piece.segment.unknown_ends = piece.segment.clamps.size() < 2;
       piece.points = pts;
       pieces.push_back(std::move(piece));
-      continue;
+      if (lying.empty()) continue;
+      pts = std::move(lying);
     }
     // Sec. 4.2 / 4.3: along its links, no significant slack: static.
     static_deflection[g] = deflection;
