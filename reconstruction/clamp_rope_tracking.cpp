@@ -140,7 +140,6 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
   double gap = 0.0;
   bool started = false;
   int along_track = -1, along_steps = 0;
-  int foreign_steps = 0;
   track.centerline.push_back(centre);
   auto skip = [&]() {  // no harness ahead: cross an occlusion straight ahead, up to max_gap
     gap += slab;
@@ -174,23 +173,13 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
     started = true;
     gap = 0.0;
     // A point goes to the track whose tube surface it fits best: a crossing harness keeps its own.
-    std::size_t foreign = 0;  // fitted better by an earlier track of another radius
     for (std::size_t m = 0; m < mine.size(); ++m) {
       const std::uint32_t q = mine[m];
       if (owner_[q] < 0 || residual[m] < residual_[q]) {
         owner_[q] = id;
         residual_[q] = residual[m];
-      } else if (owner_[q] != id) {
-        const double r_other = tracks_[std::size_t(owner_[q])].radius_m;
-        if (std::abs(r_other - r) > 0.25 * std::max(r, r_other)) ++foreign;
       }
     }
-    // Most of the slab on the surface of another, thicker or thinner harness that fits it better,
-    // step after step: this track left its own harness (or never found it - the clamp's other
-    // face holds it) and walks on a neighbour's. A crossing is over within a few steps; the
-    // same harness from its far end has the same radius and is caught by runsAlong below.
-    foreign_steps = 2 * foreign > mine.size() ? foreign_steps + 1 : 0;
-    if (foreign_steps >= 4) break;
     const Eigen::Vector3d next = centre + s.mean_t * dir + c.x() * e1 + c.y() * e2;
     const Eigen::Vector3d step = next - centre;
     if (step.norm() > 1e-9) dir = limitTurn(dir, step.normalized(), max_turn);

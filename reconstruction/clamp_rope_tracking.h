@@ -10,8 +10,7 @@
 // surface are claimed (a point claimed twice goes to the track whose surface it fits better).
 // Occlusion gaps up to max_gap_m are crossed straight ahead. A track ends where it enters a clamp
 // along its bore, where it runs along an earlier track (the far end of the same harness, or the
-// trunk a branch joins), where for four steps most of its slab fits an earlier track of another
-// radius better (it walks on a neighbouring harness), or where the harness points run out.
+// trunk a branch joins), or where the harness points run out.
 //
 // Tracking tells touching or crossing harnesses apart where a neighbour graph cannot: a harness
 // that passes through or rests on another keeps its own axis and radius.
