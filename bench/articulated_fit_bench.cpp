@@ -123,7 +123,10 @@ void benchCell(const fs::path& dir) {
   std::printf("%s: %s, %zu points, %d joints\n", dir.string().c_str(), robot.name.c_str(), scan.size(), robot.dof());
 
   auto t0 = Clock::now();
-  const twin::ArticulatedFitResult ours = twin::fitArticulatedRobot(scan, robot, cell.robots[0].base, std::nullopt);
+  twin::ArticulatedFitParams fit_params;
+  fit_params.seed = cell.seed + 1;  // as twin fit (fit_stage.cpp), so both measure the same fit
+  const twin::ArticulatedFitResult ours =
+      twin::fitArticulatedRobot(scan, robot, cell.robots[0].base, std::nullopt, fit_params);
   const Score s_ours = score(truth, ours.T_world_base, ours.q, std::chrono::duration<double>(Clock::now() - t0).count());
 
   // Baseline inputs: the same crop, thinned at the same fine voxel; link samples at 1 cm.

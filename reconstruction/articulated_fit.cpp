@@ -121,11 +121,16 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
                                  const fit::ChainGroups& groups, const CoarseCandidate& start,
                                  const LinkSurfaceSamples& samples, const PointKdTree& scan_tree,
                                  const std::vector<Eigen::Vector3d>& stations, const ArticulatedFitParams& prm,
-                                 bool& base_yaw_ambiguous) {
+                                 const LinkSurfaceSamples& coarse_samples, const ScanDistanceField& field,
+                                 const std::optional<Eigen::VectorXd>& q_guess, const StationOcclusion* occlusion,
+                                 bool& base_yaw_ambiguous, std::vector<double>& margins) {
   const int n = 6 + robot.dof();
   RefinementParams sequential = prm.refinement;
   sequential.max_distance_schedule_m = prm.sequential_schedule_m;
+  // The sequential stages only bring each part near its data for the joint refinement: a few
+  // steps per level, stationary or not.
   sequential.max_iterations_per_level = std::min(sequential.max_iterations_per_level, 8);
+  sequential.max_iterations_final = sequential.max_iterations_per_level;
   Eigen::Isometry3d T = start.T_world_base;
   Eigen::VectorXd q = start.q;
   int iterations = 0;
@@ -134,7 +139,7 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
     std::vector<std::uint8_t> active(robot.links.size(), 0);
     for (int l : groups.groups[g]) {
       active[std::size_t(l)] = 1;
-      has_mesh = has_mesh || !linkSurfaceMesh(robot.links[std::size_t(l)]).triangles.empty();
+      has_mesh = has_mesh || !linkSurfaceMesh(robot, std::size_t(l)).triangles.empty();
     }
     if (!has_mesh) continue;
     Eigen::MatrixXd basis = Eigen::MatrixXd::Zero(n, g == 0 ? 4 : 1);
@@ -164,6 +169,42 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
   if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, T, q);
   RefinementResult all = refinement.refine(T, q, final_basis,
                                            std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
+  // The coarse search chose each joint with the joints above it at their coarse values; on a small
+  // robot a parent a few degrees off (the refinement fixes it) moves a wrist link enough for a
+  // wrong basin to score best, and the refinement cannot leave that basin. So, Kawasaki's order
+  // once more at the refined state: each joint swept again over its range with the others held,
+  // and when one lands in another basin, the whole chain is refined again from there; the lower
+  // robust cost at the final trim wins.
+  for (int pass = 0; pass < prm.resweep_passes && robot.dof() > 0; ++pass) {
+    bool accepted = false;
+    for (int j = 0; j < robot.dof(); ++j) {
+      if (j == 0 && base_yaw_ambiguous) continue;  // traded against the base yaw: nothing to decide
+      // The margins of the last sweep replace the coarse ones: they were measured with every other
+      // joint at its refined value.
+      const double v = resweepJoint(robot, coarse_samples, field, stations, all.T_world_base, all.q, j, q_guess,
+                                    prm.coarse, occlusion, &margins[std::size_t(j)]);
+      const Joint& joint = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])];
+      double d = std::abs(v - all.q[j]);
+      if (joint.type == JointType::kContinuous) d = std::abs(std::remainder(v - all.q[j], 2.0 * M_PI));
+      const double basin = joint.type == JointType::kPrismatic ? 4.0 * prm.coarse.joint_step_m
+                                                               : prm.coarse.minima_separation_deg * M_PI / 180.0;
+      if (d < basin) continue;
+      // The coarse score is blunt: the move stands only when the fine robust cost agrees.
+      Eigen::VectorXd q2 = all.q;
+      q2[j] = v;
+      if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, all.T_world_base, q2);
+      RefinementResult again = refinement.refine(all.T_world_base, q2, final_basis,
+                                                 std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
+      iterations += again.iterations;
+      if (again.converged && again.cost < all.cost) {
+        const int kept = all.iterations;
+        all = std::move(again);
+        all.iterations += kept;
+        accepted = true;
+      }
+    }
+    if (!accepted) break;
+  }
   all.iterations += iterations;
   return all;
 }
@@ -235,13 +276,16 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   dfp.truncation_m = prm.coarse.truncation_m * 2.0;
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(dfp.truncation_m);
   const ScanDistanceField field(coarse_pts, Eigen::AlignedBox3d(box.min() - pad, box.max() + pad), dfp);
+  std::vector<Eigen::Isometry3d> station_poses;
+  for (const ScanGrid& g : scan.scans) station_poses.push_back(g.T_world_scanner);
+  const StationOcclusion occlusion(near, near_station, station_poses, prm.occlusion);
   LinkSurfaceSampleParams coarse_sp;
   coarse_sp.spacing_m = prm.coarse_sample_spacing_m;
   coarse_sp.max_samples_per_link = prm.coarse_samples_per_link;
   coarse_sp.seed = prm.seed;
   const LinkSurfaceSamples coarse_samples = sampleLinkSurfaces(robot, coarse_sp);
   const CoarseSearchResult coarse =
-      coarseChainSearch(robot, coarse_samples, field, stations, T_world_base_rough, q_guess, prm.coarse);
+      coarseChainSearch(robot, coarse_samples, field, stations, T_world_base_rough, q_guess, prm.coarse, &occlusion);
   out.flat_joints = coarse.flat_joints;
   out.coarse_evaluations = coarse.evaluations;
   out.coarse_seconds = seconds(start);
@@ -269,18 +313,20 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   const PointKdTree scan_tree(fs.points);
   const fit::ChainGroups groups = fit::chainGroups(robot);
   std::optional<RefinementResult> best;
-  std::size_t best_candidate = 0;
+  std::vector<double> best_margins;
   const std::size_t tries = std::min<std::size_t>(coarse.candidates.size(), std::size_t(std::max(1, prm.refined_candidates)));
   for (std::size_t c = 0; c < tries; ++c) {
     // A runner-up the coarse score already puts far behind is not worth a refinement.
     if (c > 0 && coarse.candidates[c].score > coarse.candidates[0].score * (1.0 + prm.runner_up_score_ratio)) break;
     bool yaw_ambiguous = false;
+    std::vector<double> margins = coarse.candidates[c].joint_margins;
+    margins.resize(std::size_t(robot.dof()), 1.0);
     RefinementResult r = refineCandidate(robot, refinement, groups, coarse.candidates[c], fine_samples, scan_tree,
-                                         stations, prm, yaw_ambiguous);
+                                         stations, prm, coarse_samples, field, q_guess, &occlusion, yaw_ambiguous, margins);
     out.iterations += r.iterations;
     if (!best || r.cost < best->cost) {
       best = std::move(r);
-      best_candidate = c;
+      best_margins = margins;
       out.base_yaw_observable = !yaw_ambiguous;
     }
   }
@@ -303,7 +349,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     out.links[l].inliers = best->links[l].inliers;
     inliers += best->links[l].inliers;
   }
-  out.joint_margins = coarse.candidates[best_candidate].joint_margins;
+  out.joint_margins = best_margins;
   for (int j = 0; j < robot.dof(); ++j) {
     const bool ambiguous = std::size_t(j) < out.joint_margins.size() && out.joint_margins[std::size_t(j)] < prm.min_joint_margin;
     const Joint& joint = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])];
@@ -316,8 +362,10 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   }
   if (!best->converged) {
     out.status = ArticulatedFitResult::Status::kNotConverged;
-    out.message = "the refinement did not settle within " +
-                  std::to_string(prm.refinement.max_iterations_per_level) + " iterations per level";
+    out.message = "the refinement did not reach a stationary point of its robust cost (relative decrease below " +
+                  std::to_string(prm.refinement.relative_cost_tolerance) + " and surface motion below " +
+                  std::to_string(prm.refinement.surface_motion_tolerance_m * 1e6) + " um) within " +
+                  std::to_string(prm.refinement.max_iterations_final) + " iterations at the final trim";
   } else if (inliers < prm.min_inliers) {
     out.status = ArticulatedFitResult::Status::kNotConverged;
     out.message = "only " + std::to_string(inliers) + " scan points lie on the fitted links";

@@ -28,6 +28,7 @@ namespace twin {
 
 struct ArticulatedFitParams {
   CoarseSearchParams coarse;
+  StationOcclusionParams occlusion;  // the coarse score's occlusion test (station_occlusion.h)
   RefinementParams refinement;  // the final joint refinement
   // Sequential stages (base, then one joint at a time) use this shorter trim schedule.
   std::vector<double> sequential_schedule_m = {0.04, 0.02, 0.01};
@@ -39,6 +40,9 @@ struct ArticulatedFitParams {
   double fine_sample_spacing_m = 0.01;    // link samples for the model-to-scan term
   std::size_t fine_samples_per_link = 4000;
   double crop_margin_m = 0.15;            // beyond the robot's reach and the base search box
+  // Joint re-sweeps at the refined state (articulated_fit.cpp): passes of "sweep every joint again,
+  // refine again when one moved to another basin". 0: the coarse choice stands.
+  int resweep_passes = 2;
   int refined_candidates = 2;             // coarse candidates carried through refinement ...
   double runner_up_score_ratio = 0.15;    // ... when within this fraction of the best coarse score
   // A joint with observability below this is reported unobservable (its angle not measured).
@@ -75,7 +79,7 @@ struct ArticulatedFitResult {
   Eigen::VectorXd joint_observability;     // q order (chain_refinement.h)
   Eigen::VectorXd joint_std_rad;
   std::vector<int> flat_joints;            // q indices whose coarse score curve was flat
-  std::vector<double> joint_margins;       // q order, of the coarse candidate that won
+  std::vector<double> joint_margins;       // q order: the last joint re-sweep of the winner (coarse for joints not re-swept)
   int iterations = 0;                      // refinement iterations, all stages
   std::size_t scan_points_near = 0;        // scan points within reach of the rough pose
   std::size_t scan_points_used = 0;        // after thinning

@@ -22,27 +22,34 @@ struct Scorer {
   const ScanDistanceField& field;
   const std::vector<Eigen::Vector3d>& stations;
   double tau;
+  const StationOcclusion* occlusion = nullptr;
+  double occluded_cost = 0.3;
 
   // Mean truncated-quadratic cost of the group's station-facing samples; 1 (the worst) when hardly
   // any sample faces a station, so that hiding a link from every scanner is never a good pose.
-  double operator()(const std::vector<int>& links, const std::vector<Eigen::Isometry3d>& T) const {
+  double operator()(const std::vector<int>& links, const std::vector<Eigen::Isometry3d>& T, int stride = 1) const {
     double cost = 0.0;
     std::size_t visible = 0, total = 0;
     for (int l : links) {
       const LinkSamples& ls = samples.links[std::size_t(l)];
       const Eigen::Isometry3d& P = T[std::size_t(l)];
-      total += ls.size();
-      for (std::size_t i = 0; i < ls.size(); ++i) {
+      total += (ls.size() + std::size_t(stride) - 1) / std::size_t(stride);
+      for (std::size_t i = 0; i < ls.size(); i += std::size_t(stride)) {
         const Eigen::Vector3d x = P * ls.points[i];
         if (!stations.empty()) {
           const Eigen::Vector3d n = P.linear() * ls.normals[i];
-          bool faces = false;
-          for (const Eigen::Vector3d& s : stations)
-            if (n.dot(s - x) > 0.0) {
-              faces = true;
-              break;
-            }
+          bool faces = false, seen = false;
+          for (std::size_t k = 0; k < stations.size() && !seen; ++k) {
+            if (!(n.dot(stations[k] - x) > 0.0)) continue;
+            faces = true;
+            seen = !occlusion || !occlusion->occluded(k, x);
+          }
           if (!faces) continue;
+          if (!seen) {
+            cost += occluded_cost;
+            ++visible;
+            continue;
+          }
         }
         const double d = std::min(field.distance(x), tau) / tau;
         cost += d * d;
@@ -256,7 +263,8 @@ std::vector<std::size_t> pickAngles(const std::vector<double>& s, bool circular,
 CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceSamples& samples,
                                      const ScanDistanceField& field, const std::vector<Eigen::Vector3d>& stations,
                                      const Eigen::Isometry3d& T_world_base_rough,
-                                     const std::optional<Eigen::VectorXd>& q_guess, const CoarseSearchParams& prm) {
+                                     const std::optional<Eigen::VectorXd>& q_guess, const CoarseSearchParams& prm,
+                                     const StationOcclusion* occlusion) {
   if (samples.links.size() != robot.links.size())
     throw InternalError("coarseChainSearch: samples do not belong to this robot");
   if (q_guess && q_guess->size() != robot.dof()) throw InternalError("coarseChainSearch: guess size != dof");
@@ -264,14 +272,18 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
       !(prm.joint_step_m > 0) || !(prm.truncation_m > 0) || prm.beam_width < 1 || prm.minima_per_joint < 1)
     throw InternalError("coarseChainSearch: steps, truncation, beam and minima must be positive");
   const fit::ChainGroups groups = fit::chainGroups(robot);
-  const Scorer score{samples, field, stations, prm.truncation_m};
+  const Scorer score{samples, field, stations, prm.truncation_m, occlusion, prm.occluded_cost};
   CoarseSearchResult result;
 
   Eigen::VectorXd q0 = q_guess ? *q_guess : Eigen::VectorXd::Zero(robot.dof());
   fit::clampToLimits(robot, q0);
   std::vector<Beam> beams;
+  // The base search scores without the occlusion test: the base stands on the floor or a pedestal,
+  // so every pose of the search box that sinks it into scanned surface would read as "occluded"
+  // and cheap; its own returns are what fixes it (it is rarely hidden behind the arm).
+  const Scorer base_score{samples, field, stations, prm.truncation_m, nullptr, prm.occluded_cost};
   const PoseScore base_only = [&](const Eigen::Isometry3d& T) {
-    return score(groups.groups[0], forwardKinematics(robot, T, q0));
+    return base_score(groups.groups[0], forwardKinematics(robot, T, q0));
   };
   std::vector<double> first_sweep;
   if (robot.dof() > 0 && prm.lookahead_step_deg > 0.0) {
@@ -287,7 +299,7 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
     Eigen::VectorXd q = q0;
     for (double v : first_sweep) {
       q[0] = v;
-      best = std::min(best, score(groups.groups[1], forwardKinematics(robot, T, q)));
+      best = std::min(best, base_score(groups.groups[1], forwardKinematics(robot, T, q), std::max(1, prm.lookahead_sample_stride)));
     }
     return base_only(T) + best;
   };
@@ -317,6 +329,7 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
                          q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, inner_circular);
     }
     const std::vector<int>* next_links = lookahead ? &groups.groups[std::size_t(2 + qi)] : nullptr;
+    const int stride = std::max(1, prm.lookahead_sample_stride);
     std::vector<Beam> next;
     bool any_flat = false;
     for (const Beam& beam : beams) {
@@ -330,7 +343,7 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
           double best = 1e300;
           for (double v : inner) {
             q[qi + 1] = v;
-            best = std::min(best, score(*next_links, forwardKinematics(robot, beam.T_base, q)));
+            best = std::min(best, score(*next_links, forwardKinematics(robot, beam.T_base, q), stride));
           }
           ahead[i] = best;
         }
@@ -366,6 +379,69 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
   }
   for (const Beam& b : beams) result.candidates.push_back({b.T_base, b.q, b.total, b.scores, b.margins});
   return result;
+}
+
+double resweepJoint(const RobotModel& robot, const LinkSurfaceSamples& samples, const ScanDistanceField& field,
+                    const std::vector<Eigen::Vector3d>& stations, const Eigen::Isometry3d& T_world_base,
+                    const Eigen::VectorXd& q, int qi, const std::optional<Eigen::VectorXd>& q_guess,
+                    const CoarseSearchParams& prm, const StationOcclusion* occlusion, double* margin) {
+  if (qi < 0 || qi >= robot.dof() || q.size() != robot.dof() || samples.links.size() != robot.links.size())
+    throw InternalError("resweepJoint: joint index or sizes do not match the robot");
+  const fit::ChainGroups groups = fit::chainGroups(robot);
+  const Scorer score{samples, field, stations, prm.truncation_m, occlusion, prm.occluded_cost};
+  const Joint& joint = robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi)])];
+  bool circular = false;
+  std::vector<double> sweep = jointSweep(joint, q_guess ? std::optional<double>((*q_guess)[qi]) : std::nullopt, prm, circular);
+  sweep.insert(sweep.begin(), q[qi]);  // the current angle first: it wins ties
+  const bool lookahead = qi + 1 < robot.dof() && prm.lookahead_step_deg > 0.0;
+  std::vector<double> inner;
+  if (lookahead) {
+    CoarseSearchParams lp = prm;
+    lp.joint_step_deg = prm.lookahead_step_deg;
+    lp.joint_step_m = prm.joint_step_m * prm.lookahead_step_deg / prm.joint_step_deg;
+    bool inner_circular = false;
+    inner = jointSweep(robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi + 1)])],
+                       q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, inner_circular);
+    inner.push_back(q[qi + 1]);
+  }
+  const std::vector<int>& links = groups.groups[std::size_t(1 + qi)];
+  std::vector<double> ranked(sweep.size(), 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sweep.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      Eigen::VectorXd qq = q;
+      qq[qi] = sweep[i];
+      fit::clampToLimits(robot, qq);
+      double v = score(links, forwardKinematics(robot, T_world_base, qq));
+      if (lookahead) {
+        double best = 1e300;
+        for (double a : inner) {
+          qq[qi + 1] = a;
+          fit::clampToLimits(robot, qq);
+          best = std::min(best, score(groups.groups[std::size_t(2 + qi)], forwardKinematics(robot, T_world_base, qq),
+                                      std::max(1, prm.lookahead_sample_stride)));
+        }
+        v += best;
+      }
+      ranked[i] = v;
+    }
+  });
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < sweep.size(); ++i)
+    if (ranked[i] < ranked[best]) best = i;
+  if (margin) {
+    // Over the regular sweep (without the current angle, which is off the grid).
+    const std::vector<double> curve(ranked.begin() + 1, ranked.end());
+    const double step = joint.type == JointType::kPrismatic ? prm.joint_step_m : prm.joint_step_deg * kDeg;
+    const double separation = joint.type == JointType::kPrismatic ? 4.0 * prm.joint_step_m : prm.minima_separation_deg * kDeg;
+    bool flat = false;
+    const std::vector<std::size_t> picks =
+        pickAngles(curve, circular, 2, int(std::lround(separation / step)), prm.flat_score_range, flat);
+    *margin = flat ? 0.0 : picks.size() >= 2 ? curve[picks[1]] - std::min(curve[picks[0]], ranked[0]) : 1.0;
+  }
+  Eigen::VectorXd out = q;
+  out[qi] = sweep[best];
+  fit::clampToLimits(robot, out);
+  return out[qi];
 }
 
 }  // namespace twin

@@ -8,7 +8,8 @@
 // Score of a link group at a pose: mean over its samples that face some scanner station of
 // rho(d) = min(d, tau)^2 / tau^2, d from the scan's distance field (truncated quadratic: a sample
 // with no scan near it costs the same however far the scan is, so occluded surface cannot drag the
-// search). Lower is better, 0 is a perfect match.
+// search). Lower is better, 0 is a perfect match. With a StationOcclusion, a sample that the
+// stations facing it saw past (another link, a harness in front) costs occluded_cost instead.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +20,7 @@
 
 #include "reconstruction/link_surface_samples.h"
 #include "reconstruction/scan_distance_field.h"
+#include "reconstruction/station_occlusion.h"
 #include "twin/core/robot_model.h"
 
 namespace twin {
@@ -36,6 +38,9 @@ struct CoarseSearchParams {
   // Each joint angle is ranked with the best placement of the next joint's links over a sweep at
   // this step (0: no lookahead, the paper's strictly sequential order).
   double lookahead_step_deg = 6.0;
+  // ... with every this-many-th sample of those links (the lookahead is most of the search's
+  // evaluations). 3 put the Panda's wrist in a wrong basin: keep 1 unless a cell is measured.
+  int lookahead_sample_stride = 1;
   double guess_window_deg = 15.0;  // with a joint guess: search guess +- this only
   double guess_window_m = 0.05;
   int minima_per_joint = 3;          // local minima of a joint's score curve kept per beam state
@@ -45,6 +50,10 @@ struct CoarseSearchParams {
   // A score curve whose range is below this is flat (a link symmetric about its axis): the beam
   // then keeps evenly spaced angles instead of noise minima, and the joint is reported ambiguous.
   double flat_score_range = 0.01;
+  // Cost of a station-facing sample that every station facing it saw past (station_occlusion.h):
+  // less than a missing one (1), which would make a hidden link's true pose the worst, and more
+  // than 0, which would make hiding a link behind scanned surface the best.
+  double occluded_cost = 0.3;
 };
 
 struct CoarseCandidate {
@@ -72,6 +81,20 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
                                      const std::vector<Eigen::Vector3d>& stations,
                                      const Eigen::Isometry3d& T_world_base_rough,
                                      const std::optional<Eigen::VectorXd>& q_guess,
-                                     const CoarseSearchParams& params = {});
+                                     const CoarseSearchParams& params = {},
+                                     const StationOcclusion* occlusion = nullptr);
+
+// Joint qi decided again at a given state, the joints above it already refined (the sequential
+// refinement calls this before each joint's stage): the coarse search picked its angle with the
+// parents at their coarse values, and a parent a few degrees off moves the link enough, on a
+// small robot, for a wrong basin to score best. Sweeps the joint's range (or the guess window) at
+// joint_step_deg, each angle ranked by its links plus the lookahead of the next joint, the current
+// angle included; returns the best angle (the current one on ties). `margin` (optional) gets the
+// CoarseCandidate::joint_margins figure of this sweep: 0 when the curve is flat.
+double resweepJoint(const RobotModel& robot, const LinkSurfaceSamples& samples, const ScanDistanceField& field,
+                    const std::vector<Eigen::Vector3d>& stations, const Eigen::Isometry3d& T_world_base,
+                    const Eigen::VectorXd& q, int qi, const std::optional<Eigen::VectorXd>& q_guess,
+                    const CoarseSearchParams& params = {}, const StationOcclusion* occlusion = nullptr,
+                    double* margin = nullptr);
 
 }  // namespace twin

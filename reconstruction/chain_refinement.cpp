@@ -26,6 +26,7 @@ struct Partial {
   Eigen::VectorXd g;
   Eigen::VectorXd motion;  // sum w |dx/dq_j|^2 (observability denominator)
   double cost = 0.0, weight = 0.0, wr2 = 0.0;
+  std::size_t count = 0;  // correspondences
   std::vector<double> link_r2;
   std::vector<std::size_t> link_n;
   explicit Partial(int n, std::size_t links)
@@ -37,6 +38,7 @@ struct Partial {
     motion += o.motion;
     cost += o.cost;
     weight += o.weight;
+    count += o.count;
     wr2 += o.wr2;
     for (std::size_t l = 0; l < link_r2.size(); ++l) {
       link_r2[l] += o.link_r2[l];
@@ -65,7 +67,7 @@ struct ChainRefinement::Impl {
     scan_tree = std::make_unique<PointKdTree>(scan.points);
     surfaces.resize(robot.links.size());
     for (std::size_t l = 0; l < robot.links.size(); ++l) {
-      const Mesh& mesh = linkSurfaceMesh(robot.links[l]);
+      const Mesh& mesh = linkSurfaceMesh(robot, l);
       if (mesh.triangles.empty()) continue;
       for (const Eigen::Vector3i& t : mesh.triangles) {
         const Eigen::Vector3d n = (mesh.vertices[std::size_t(t[1])] - mesh.vertices[std::size_t(t[0])])
@@ -147,6 +149,7 @@ struct ChainRefinement::Impl {
           P.g += w * r * row.transpose();
           P.cost += scale * (r * r * k2 / (k2 + r * r));  // Geman-McClure rho
           P.weight += w;
+          ++P.count;
           P.wr2 += w * r * r;
           fit::addMotionNorms(chain, link, x, w, P.motion);
           if (item < n_scan) {
@@ -190,7 +193,7 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
   const int n = 6 + robot.dof();
   if (q0.size() != robot.dof() || basis.rows() != n || active.size() != robot.links.size())
     throw InternalError("ChainRefinement::refine: sizes do not match the robot");
-  if (prm.max_distance_schedule_m.empty() || prm.max_iterations_per_level < 1)
+  if (prm.max_distance_schedule_m.empty() || prm.max_iterations_per_level < 1 || prm.max_iterations_final < 1)
     throw InternalError("ChainRefinement::refine: empty schedule");
   const Eigen::MatrixXd& B = basis;
   const bool any_free = B.cols() > 0;
@@ -198,12 +201,16 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
   RefinementResult out;
   out.T_world_base = T_world_base;
   out.q = q0;
-  out.converged = true;
+  out.converged = false;
   Partial last(n, robot.links.size());
-  for (double d_max : prm.max_distance_schedule_m) {
+  for (std::size_t level = 0; level < prm.max_distance_schedule_m.size(); ++level) {
+    const double d_max = prm.max_distance_schedule_m[level];
+    const bool final_level = level + 1 == prm.max_distance_schedule_m.size();
+    const int cap = final_level ? std::max(prm.max_iterations_final, 1) : prm.max_iterations_per_level;
     const double k = std::max(prm.kernel_scale_min_m, prm.kernel_scale_fraction * d_max);
     bool level_converged = false;
-    for (int it = 0; it < prm.max_iterations_per_level; ++it) {
+    double previous_cost = -1.0;
+    for (int it = 0; it < cap; ++it) {
       const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
       const bool sparse_only = !impl_->scan.sparse.empty() && d_max > prm.sparse_above_m;
       last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight, sparse_only);
@@ -212,6 +219,9 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
         level_converged = true;
         break;
       }
+      const double cost = last.count ? last.cost / double(last.count) : 0.0;
+      const bool cost_settled = previous_cost >= 0.0 && previous_cost - cost <= prm.relative_cost_tolerance * previous_cost;
+      previous_cost = cost;
       // Normal equations in the free coordinates: delta = B * d.
       Eigen::MatrixXd H = B.transpose() * last.H * B;
       const Eigen::VectorXd g = B.transpose() * last.g;
@@ -233,12 +243,12 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
       out.q += delta.tail(robot.dof());
       out.T_world_base = fit::applyBaseTwist(out.T_world_base, twist);
       fit::clampToLimits(robot, out.q);
-      if (surface_motion < prm.surface_motion_tolerance_m) {
+      if (cost_settled && surface_motion < prm.surface_motion_tolerance_m) {
         level_converged = true;
         break;
       }
     }
-    out.converged = out.converged && level_converged;
+    if (final_level) out.converged = level_converged;
   }
   out.cost = last.weight > 0.0 ? last.cost / last.weight : 0.0;
   out.links.resize(robot.links.size());

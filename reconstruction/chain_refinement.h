@@ -29,17 +29,22 @@
 namespace twin {
 
 struct RefinementParams {
-  // Correspondence trim per level (m): coarse to fine. Each level runs until the step is below
-  // surface_motion_tolerance_m or max_iterations_per_level is reached.
+  // Correspondence trim per level (m): coarse to fine. Every level ends at a stationary point of
+  // its robust cost (below) or after its iteration cap; only the last level's end decides
+  // "converged", so the caps of the wide levels are a time budget, not a criterion.
   std::vector<double> max_distance_schedule_m = {0.05, 0.025, 0.012, 0.008};
   double kernel_scale_min_m = 0.002;  // Geman-McClure scale floor (about the range noise)
   double kernel_scale_fraction = 0.33;  // scale = max(floor, fraction * trim)
-  int max_iterations_per_level = 20;
-  // A level has converged when the step moves the matched surfaces by less than this (RMS along
-  // their normals, for the parameter that moves them most). Re-association alone keeps steps of
-  // 3-7 um going at the last trim (correspondences switching between neighbours), so this sits just
-  // above that floor and far below scan noise.
-  double surface_motion_tolerance_m = 1e-5;
+  int max_iterations_per_level = 10;  // the wide levels
+  int max_iterations_final = 60;      // the last level (a non-stationary end there = not converged)
+  // Stationary point: the mean robust cost per correspondence fell by less than this fraction
+  // since the previous iteration AND the step moves the matched surfaces by less than
+  // surface_motion_tolerance_m (RMS along their normals, for the parameter that moves them most).
+  // Re-association keeps steps of 3-7 um going at the last trim (correspondences switching
+  // between neighbours) and the cost flickering by ~1e-4, so both sit above those floors and far
+  // below scan noise (30 um of surface motion is 0.02 deg on a 0.1 m lever).
+  double relative_cost_tolerance = 2e-4;
+  double surface_motion_tolerance_m = 3e-5;
   double model_to_scan_weight = 0.5;
   double damping = 1e-4;  // Marquardt: H + damping * diag(H)
   // diag(H) entries below damping_floor * mean(diag H) are raised to it (and added to H), so an
@@ -67,7 +72,7 @@ struct RefinementResult {
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   Eigen::VectorXd q;
   int iterations = 0;
-  bool converged = false;  // every level ended on a step below the surface-motion tolerance
+  bool converged = false;  // the last level ended at a stationary point (RefinementParams)
   double cost = 0.0;       // robust cost at the last iteration, per weighted correspondence
   std::vector<LinkResidual> links;  // per robot link
   // Observability of each joint (q order): the part of the points' motion that the point-to-plane

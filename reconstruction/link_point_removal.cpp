@@ -19,7 +19,7 @@ PosedLinkSurfaces poseLinkSurfaces(const RobotModel& robot,
     throw InternalError("poseLinkSurfaces: one pose per link expected");
   PosedLinkSurfaces out;
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    const Mesh& mesh = linkSurfaceMesh(robot.links[l]);
+    const Mesh& mesh = linkSurfaceMesh(robot, l);
     const auto offset = int(out.vertices.size());
     for (const Eigen::Vector3d& v : mesh.vertices) out.vertices.push_back(T_world_links[l] * v);
     for (const Eigen::Vector3i& t : mesh.triangles) {

@@ -33,6 +33,15 @@ const Mesh& linkSurfaceMesh(const Link& link) {
   return link.visual.mesh.empty() ? link.collision.mesh : link.visual.mesh;
 }
 
+const Mesh& linkSurfaceMesh(const RobotModel& robot, std::size_t link) {
+  static const Mesh kNone;  // immutable, shared: no global state that changes
+  bool any_visual = false;
+  for (const Link& l : robot.links) any_visual = any_visual || !l.visual.mesh.triangles.empty();
+  const Link& l = robot.links.at(link);
+  if (any_visual) return l.visual.mesh.triangles.empty() ? kNone : l.visual.mesh;
+  return l.collision.mesh;
+}
+
 LinkSamples sampleMeshSurface(const Mesh& mesh, std::size_t count, std::uint64_t seed) {
   LinkSamples out;
   const std::size_t nt = mesh.triangles.size();
@@ -87,7 +96,7 @@ LinkSurfaceSamples sampleLinkSurfaces(const RobotModel& robot,
   LinkSurfaceSamples out;
   out.links.resize(robot.links.size());
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    const Mesh& mesh = linkSurfaceMesh(robot.links[l]);
+    const Mesh& mesh = linkSurfaceMesh(robot, l);
     const double area = mesh.area();
     const double wanted = std::round(area / (params.spacing_m * params.spacing_m));
     std::size_t count = std::isfinite(wanted) && wanted > 0.0 ? std::size_t(wanted) : 0;

@@ -45,6 +45,13 @@ struct LinkSurfaceSamples {
 // has no visual geometry (a scanner sees the visual shape; collision meshes are often hulls).
 const Mesh& linkSurfaceMesh(const Link& link);
 
+// The same for link `link` of a robot, deciding per robot: when any link has visual geometry, a
+// link without it has no surface (an empty mesh). Collision-only links of such a robot are
+// envelopes for planning (Franka's *_sc capsules pad every link by centimetres), not what a laser
+// hits; matched as surface they pull the links off their scan. A robot with no visual geometry
+// at all is taken from its collision meshes.
+const Mesh& linkSurfaceMesh(const RobotModel& robot, std::size_t link);
+
 // Area-weighted uniform samples of one mesh (degenerate triangles never receive a sample).
 LinkSamples sampleMeshSurface(const Mesh& mesh, std::size_t count, std::uint64_t seed);
 

@@ -118,6 +118,19 @@ double ScanDistanceField::distance(const Eigen::Vector3d& p) const {
     return truncation_;
   const int x = int(f.x()), y = int(f.y()), z = int(f.z());
   const Eigen::Vector3d t = g - f;
+  if (x >= 0 && y >= 0 && z >= 0 && x + 1 < dims_[0] && y + 1 < dims_[1] && z + 1 < dims_[2]) {
+    // Inside: the eight corners by strides, no bounds tests (the coarse search's hot path). The
+    // same weights and summation order as below, so both paths give the same value.
+    const std::size_t sx = 1, sy = std::size_t(dims_[0]), sz = sy * std::size_t(dims_[1]);
+    const float* c = distance_.data() + std::size_t(x) + sy * std::size_t(y) + sz * std::size_t(z);
+    const double v[8] = {c[0], c[sx], c[sy], c[sx + sy], c[sz], c[sx + sz], c[sy + sz], c[sx + sy + sz]};
+    double acc = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
+      acc += (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) * (dz ? t.z() : 1 - t.z()) * v[k];
+    }
+    return acc;
+  }
   double acc = 0.0;
   for (int c = 0; c < 8; ++c) {
     const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;

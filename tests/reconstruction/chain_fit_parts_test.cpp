@@ -1,7 +1,7 @@
 // The building blocks of the articulated fit against independent oracles: the residual rows of the
 // posed chain against central differences through forwardKinematics, the distance field against
 // brute force over the occupied voxels, voxel thinning against a direct count, the k-d tree against
-// a linear scan.
+// a linear scan, the station occlusion map against a plane seen from a known station.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "reconstruction/internal/chain_model.h"
 #include "reconstruction/point_kd_tree.h"
 #include "reconstruction/scan_distance_field.h"
+#include "reconstruction/station_occlusion.h"
 #include "reconstruction/voxel_subsample.h"
 #include "test_paths.h"
 #include "twin/core/kinematics.h"
@@ -86,6 +87,66 @@ TEST(ScanDistanceField, EqualsBruteForceAtVoxelCentres) {
         ASSERT_NEAR(field.distance(c), std::min(best, p.truncation_m), 1e-5) << x << " " << y << " " << z;
       }
   EXPECT_DOUBLE_EQ(field.distance(Eigen::Vector3d(5, 5, 5)), p.truncation_m);
+}
+
+TEST(ScanDistanceField, BetweenCentresIsTheTrilinearBlendOfTheCornerValues) {
+  // Off the voxel centres, inside the grid (the fast path) and in its last cells (the bounds-checked
+  // path), against a blend computed here from the centre values (checked against brute force above).
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 40; ++i) pts.emplace_back(u(rng), u(rng), 0.5f * u(rng));
+  DistanceFieldParams p;
+  p.voxel_m = 0.05;
+  p.truncation_m = 0.3;
+  const ScanDistanceField field(pts, Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0.5)), p);
+  const Eigen::Vector3i d = field.dims();
+  const auto centre = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z < 0 || x >= d.x() || y >= d.y() || z >= d.z()) return p.truncation_m;
+    return field.distance(Eigen::Vector3d(x, y, z) * p.voxel_m);
+  };
+  std::uniform_real_distribution<double> w(-0.9, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d g(w(rng) * d.x(), w(rng) * d.y(), w(rng) * d.z());
+    if ((g.array() < 0.0).any()) continue;
+    const Eigen::Vector3d f = g.array().floor();
+    const Eigen::Vector3d t = g - f;
+    const int x = int(f.x()), y = int(f.y()), z = int(f.z());
+    double expected = 0.0;
+    for (int c = 0; c < 8; ++c) {
+      const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+      expected += (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) * (dz ? t.z() : 1 - t.z()) *
+                  centre(x + dx, y + dy, z + dz);
+    }
+    if (x >= d.x() || y >= d.y() || z >= d.z()) expected = p.truncation_m;
+    ASSERT_NEAR(field.distance(g * p.voxel_m), expected, 1e-6) << g.transpose();
+  }
+}
+
+TEST(StationOcclusion, APlaneHidesWhatIsBehindItFromItsStationOnly) {
+  // Station 0 at the origin looking along +x, station 1 behind the plane looking back; a square of
+  // returns on the plane x = 2 seen only by station 0.
+  std::vector<Eigen::Isometry3d> poses(2, Eigen::Isometry3d::Identity());
+  poses[1].translation() = Eigen::Vector3d(5, 0, 0);
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<std::int32_t> station;
+  for (int i = -50; i <= 50; ++i)
+    for (int j = -50; j <= 50; ++j) {
+      pts.emplace_back(2.0f, 0.004f * float(i), 0.004f * float(j));
+      station.push_back(0);
+    }
+  StationOcclusionParams prm;
+  prm.margin_m = 0.03;
+  const StationOcclusion occ(pts, station, poses, prm);
+  ASSERT_EQ(occ.stations(), 2u);
+  EXPECT_TRUE(occ.occluded(0, Eigen::Vector3d(3.0, 0.05, -0.05)));    // behind the plane
+  EXPECT_TRUE(occ.occluded(0, Eigen::Vector3d(2.05, 0.0, 0.1)));     // beyond the margin
+  EXPECT_FALSE(occ.occluded(0, Eigen::Vector3d(2.02, 0.0, 0.1)));    // on it, within the margin
+  EXPECT_FALSE(occ.occluded(0, Eigen::Vector3d(1.0, 0.05, 0.0)));    // in front of it
+  EXPECT_FALSE(occ.occluded(0, Eigen::Vector3d(3.0, 2.0, 0.0)));     // another direction: nothing measured
+  EXPECT_FALSE(occ.occluded(0, Eigen::Vector3d(-3.0, 0.0, 0.0)));    // the opposite face of the cube map
+  EXPECT_FALSE(occ.occluded(1, Eigen::Vector3d(3.0, 0.0, 0.0)));     // station 1 measured nothing
+  EXPECT_FALSE(occ.occluded(7, Eigen::Vector3d(3.0, 0.0, 0.0)));     // no such station
 }
 
 TEST(VoxelSubsample, KeepsTheLowestIndexOfEveryOccupiedVoxel) {

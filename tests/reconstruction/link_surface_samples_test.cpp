@@ -55,7 +55,7 @@ TEST(LinkSurfaceSamples, RealRobotSamplesLieOnTheMeshCountFollowsAreaDeterminist
   ASSERT_EQ(a.links.size(), robot.links.size());
   std::size_t sampled_links = 0;
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    const Mesh& mesh = linkSurfaceMesh(robot.links[l]);
+    const Mesh& mesh = linkSurfaceMesh(robot, l);
     const LinkSamples& s = a.links[l];
     if (mesh.empty()) {
       EXPECT_EQ(s.size(), 0u);
@@ -84,7 +84,7 @@ TEST(LinkSurfaceSamples, RealRobotSamplesLieOnTheMeshCountFollowsAreaDeterminist
   EXPECT_GE(sampled_links, 6u);
   // Area weighting within a real link: samples on the first half of the triangles vs their area.
   const std::size_t l = 2;  // upper arm: many triangles of mixed sizes
-  const Mesh& mesh = linkSurfaceMesh(robot.links[l]);
+  const Mesh& mesh = linkSurfaceMesh(robot, l);
   ASSERT_GT(mesh.triangles.size(), 100u);
   const LinkSamples dense = sampleMeshSurface(mesh, 200000, 5);
   const std::size_t half = mesh.triangles.size() / 2;
@@ -99,6 +99,36 @@ TEST(LinkSurfaceSamples, RealRobotSamplesLieOnTheMeshCountFollowsAreaDeterminist
   params.seed = 12;
   const LinkSurfaceSamples c = sampleLinkSurfaces(robot, params);
   EXPECT_NE(c.links[l].points, a.links[l].points);
+}
+
+TEST(LinkSurfaceSamples, CollisionOnlyLinksOfARobotWithVisualsHaveNoSurface) {
+  // The Panda's *_sc links carry only collision capsules (planning envelopes around the real links);
+  // every other link with geometry has a visual mesh, which is the surface.
+  const auto urdf = test::sharedAssets() / "robots" / "franka_panda" / "franka_panda.urdf";
+  ASSERT_TRUE(std::filesystem::exists(urdf)) << urdf;
+  const RobotModel panda = loadRobotModel(urdf);
+  std::size_t envelopes = 0, visuals = 0;
+  const LinkSurfaceSamples samples = sampleLinkSurfaces(panda, LinkSurfaceSampleParams{0.02, 500, 3});
+  for (std::size_t l = 0; l < panda.links.size(); ++l) {
+    const Link& link = panda.links[l];
+    const Mesh& surface = linkSurfaceMesh(panda, l);
+    if (link.visual.mesh.empty()) {
+      EXPECT_TRUE(surface.empty()) << link.name;
+      EXPECT_EQ(samples.links[l].size(), 0u) << link.name;
+      if (!link.collision.mesh.empty()) ++envelopes;
+    } else {
+      EXPECT_EQ(&surface, &link.visual.mesh) << link.name;
+      EXPECT_GT(samples.links[l].size(), 0u) << link.name;
+      ++visuals;
+    }
+  }
+  EXPECT_GE(envelopes, 7u);
+  EXPECT_GE(visuals, 7u);
+  // A robot with no visual geometry at all is taken from its collision meshes.
+  RobotModel bare = panda;
+  for (Link& link : bare.links) link.visual.mesh = Mesh();
+  for (std::size_t l = 0; l < bare.links.size(); ++l)
+    EXPECT_EQ(&linkSurfaceMesh(bare, l), &bare.links[l].collision.mesh) << bare.links[l].name;
 }
 
 TEST(LinkSurfaceSamples, CapLimitsTheCount) {
