@@ -68,13 +68,23 @@ int main() {
     traj.times.push_back(t);
     traj.positions.push_back(q);
   }
-  std::printf("rope_program_bench: robot %s (%d joints), convex pieces %.2f s\n", robot.name.c_str(), robot.dof(), pieces_s);
+  std::size_t n_pieces = 0, n_vertices = 0, most = 0;
+  for (const sim::LinkPieces& lp : colliders.links()) {
+    for (const Mesh& h : lp.hulls) {
+      ++n_pieces;
+      n_vertices += h.vertices.size();
+      most = std::max(most, h.vertices.size());
+    }
+  }
+  std::printf("rope_program_bench: robot %s (%d joints), convex pieces %.2f s: %zu pieces, %zu hull vertices (at most %zu)\n",
+              robot.name.c_str(), robot.dof(), pieces_s, n_pieces, n_vertices, most);
   sim::RobotCollidersParams few;
   few.pieces.max_pieces = 6;
   const sim::RobotColliders coarse(robot, few);
   struct Variant { int iterations; double voxel_m; double max_step_s; const sim::RobotColliders* col; const char* pieces; };
   for (const Variant& v : {Variant{40, 0.004, 0.002, &colliders, "24"}, Variant{20, 0.008, 0.002, &colliders, "24"},
-                           Variant{20, 0.008, 0.002, &coarse, "6"}}) {
+                           Variant{20, 0.008, 0.002, &coarse, "6"}, Variant{40, 0.004, 0.005, &colliders, "24"},
+                           Variant{20, 0.008, 0.005, &colliders, "24"}}) {
   sim::ProgramRopesParams p;
   p.report_rate_hz = 50;
   p.max_segment_length_m = 0.02;
@@ -88,8 +98,9 @@ int main() {
     std::printf("  %s: %d nodes, max strain %.3f %%, min bend radius %.3f m, %zu contact records\n", t.name.c_str(), t.nodes,
                 100 * t.max_strain, t.min_bend_radius_m, t.contacts.size());
   }
-  std::printf("  step %.3g s (max link speed %.2f m/s), %ld steps, %d iterations\n", res.time_step_s,
-              res.max_link_speed_m_per_s, res.steps, p.solver_iterations);
+  std::printf("  step %.3g s (max link speed %.2f m/s; steps used %.3g..%.3g s near the ropes), %ld steps, %d iterations\n",
+              res.time_step_s, res.max_link_speed_m_per_s, res.min_step_used_s, res.max_step_used_s, res.steps,
+              p.solver_iterations);
   std::printf("  settle at scan: %.2f s simulated (converged %d)\n", res.scan_settle.time_s, res.scan_settle.converged);
   std::printf("  program: %.1f s simulated in %.2f s wall = %.1fx real time (goal >= 20x); whole run %.2f s wall\n",
               res.duration_s, res.program_seconds, res.duration_s / res.program_seconds, res.seconds);

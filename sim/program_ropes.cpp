@@ -112,6 +112,80 @@ std::vector<double> reportTimes(const ProgramRopesParams& p, double duration, do
   return t;
 }
 
+// The step rule of program_ropes.h applied per report interval and locally: only the links that
+// come near a rope during the interval count. The interval is cut into n equal steps; the poses at
+// the step ends come from forward kinematics, and the largest displacement of a corner of a link's
+// piece bounds (which bounds every point of the pieces: a rigid motion's displacement is convex in
+// the point, and the world moves a link linearly/by slerp between step ends) between consecutive
+// step ends must stay within motion_per_step_over_radius x r. A link counts when its corners'
+// box over the interval overlaps the box of the ropes' nodes at the interval start grown by the
+// largest radius, 5 cm and twice the ropes' largest node motion over the previous interval (a
+// rope follows its links; it does not outrun them). n grows until the bound holds; after four
+// tries the global step (fastest point of the whole robot over the whole program) is used.
+struct LocalStepRule {
+  const RobotModel& robot;
+  const RobotColliders& colliders;
+  const Eigen::Isometry3d& T_world_base;
+  const Trajectory& trajectory;
+  double t0;
+  const ProgramRopesParams& p;
+  double r_min;
+  double r_max;  // the thickest rope's radius
+  double global_h;
+  std::vector<std::vector<Vec3>> previous_nodes;
+  double node_motion = 0.0;  // largest node displacement over the previous interval
+
+  long steps(double tau, double target, const std::vector<std::vector<Vec3>>& nodes,
+             std::vector<std::vector<Eigen::Isometry3d>>& T_sub) {
+    Eigen::AlignedBox3d rope_box;
+    for (std::size_t r = 0; r < nodes.size(); ++r) {
+      for (std::size_t i = 0; i < nodes[r].size(); ++i) {
+        rope_box.extend(nodes[r][i]);
+        if (r < previous_nodes.size() && i < previous_nodes[r].size())
+          node_motion = std::max(node_motion, (nodes[r][i] - previous_nodes[r][i]).norm());
+      }
+    }
+    const double grow = r_max + 0.05 + 2.0 * node_motion;
+    rope_box = Eigen::AlignedBox3d(rope_box.min() - Vec3::Constant(grow), rope_box.max() + Vec3::Constant(grow));
+    previous_nodes = nodes;
+    node_motion = 0.0;
+    const double span = target - tau;
+    const double limit = p.motion_per_step_over_radius * r_min;
+    const long n_max = static_cast<long>(std::ceil(span / p.min_time_step_s - 1e-9));
+    long n = std::max(1L, static_cast<long>(std::ceil(span / p.max_time_step_s - 1e-9)));
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      if (attempt == 4) n = std::max(n, static_cast<long>(std::ceil(span / global_h - 1e-9)));
+      n = std::min(n, n_max);
+      T_sub.assign(static_cast<std::size_t>(n + 1), {});
+      for (long s = 0; s <= n; ++s) {
+        const double ts = s == n ? target : tau + span * s / n;
+        T_sub[static_cast<std::size_t>(s)] = forwardKinematics(robot, T_world_base, trajectory.sample(t0 + ts));
+      }
+      if (attempt == 4 || n == n_max) break;
+      double d = 0.0;
+      const std::vector<LinkPieces>& links = colliders.links();
+      for (std::size_t i = 0; i < links.size(); ++i) {
+        if (!links[i].has_geometry) continue;
+        Eigen::AlignedBox3d swept;
+        double di = 0.0;
+        Vec3 before[8];
+        for (long s = 0; s <= n; ++s) {
+          for (int c = 0; c < 8; ++c) {
+            const Vec3 x = T_sub[static_cast<std::size_t>(s)][i] * links[i].bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+            swept.extend(x);
+            if (s > 0) di = std::max(di, (x - before[c]).norm());
+            before[c] = x;
+          }
+        }
+        if (swept.intersects(rope_box)) d = std::max(d, di);
+      }
+      if (d <= limit) break;
+      n = static_cast<long>(std::ceil(n * d / limit * 1.05));
+    }
+    return n;
+  }
+};
+
 }  // namespace
 
 std::vector<Eigen::AlignedBox3d> ropeReachRegions(const RobotModel& robot, const Eigen::Isometry3d& T_world_base,
@@ -190,7 +264,9 @@ ProgramRopesResult simulateProgramRopes(const RobotModel& robot, const Eigen::Is
                      numberText(out.max_link_speed_m_per_s) + " m/s");
   }
   internal::RopeSceneSettings settings;
-  settings.world.time_step_s = out.time_step_s;
+  // The world's own step bound is the fixed maximum: the transition and the program pick their
+  // step lengths themselves (each call of step() is one internal step), the settles run at it.
+  settings.world.time_step_s = p.max_time_step_s;
   settings.world.solver_iterations = p.solver_iterations;
   settings.world.sdf_voxel_m = p.sdf_voxel_m;
   settings.max_segment_length_m = p.max_segment_length_m;
@@ -279,13 +355,22 @@ ProgramRopesResult simulateProgramRopes(const RobotModel& robot, const Eigen::Is
   };
   double tau = 0.0;
   watch.previous.assign(specs.size(), {});
+  double r_max = r_min;
+  for (const internal::PreparedRope& pr : scene.prepared) r_max = std::max(r_max, pr.max_radius_m);
+  LocalStepRule rule{robot, colliders, T_world_base, trajectory, t0, p, r_min, r_max, h, {}, 0.0};
+  std::vector<std::vector<Eigen::Isometry3d>> T_sub;
+  out.min_step_used_s = std::numeric_limits<double>::infinity();
   for (double target : out.times_s) {
     if (target > tau) {
-      const long n = std::max(1L, static_cast<long>(std::ceil((target - tau) / h - 1e-9)));
+      std::vector<std::vector<Vec3>> nodes;
+      for (std::size_t r = 0; r < specs.size(); ++r) nodes.push_back(world.ropeNodes(scene.ropes[r]));
+      const long n = rule.steps(tau, target, nodes, T_sub);
       const double hh = (target - tau) / n;
+      out.min_step_used_s = std::min(out.min_step_used_s, hh);
+      out.max_step_used_s = std::max(out.max_step_used_s, hh);
       for (long s = 1; s <= n; ++s) {
         const double ts = s == n ? target : tau + (target - tau) * s / n;
-        moveTo(trajectory.sample(t0 + ts));
+        RobotColliders::setPoses(world, scene.link_colliders, T_sub[static_cast<std::size_t>(s)]);
         world.step(hh);
         ++out.steps;
         checkRopes(scene, specs, p, hh, out.steps, ts, "program", watch);
@@ -294,6 +379,7 @@ ProgramRopesResult simulateProgramRopes(const RobotModel& robot, const Eigen::Is
     }
     record(target, forwardKinematics(robot, T_world_base, trajectory.sample(t0 + target)));
   }
+  if (!std::isfinite(out.min_step_used_s)) out.min_step_used_s = 0.0;
   const auto wall2 = std::chrono::steady_clock::now();
   out.program_seconds = std::chrono::duration<double>(wall2 - wall1).count();
   out.seconds = std::chrono::duration<double>(wall2 - wall0).count();

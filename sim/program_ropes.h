@@ -17,7 +17,11 @@
 //     l = min(max_segment_length_m, segment_over_radius * r)   (1.5 r < 2 r)
 // a link of any thickness, even one thinner than l, lies within contact distance r of some node
 // before it can pass between two nodes or jump over one (Bullet's soft contact is per node and
-// not continuous; LIBRARY_NOTES). Each report interval is divided into equal steps <= h.
+// not continuous; LIBRARY_NOTES). The transition uses h. Along the program the rule is applied
+// per report interval and locally: the interval is cut into n equal steps <= max_time_step_s such
+// that no link whose swept box comes near a rope moves any of its piece-bound corners by more
+// than motion_per_step_over_radius x r between step ends (forward kinematics at every step end);
+// links far from every rope do not shorten the steps (result: min/max_step_used_s).
 //
 // Failure. After every step each rope is checked: non-finite nodes, a link longer than
 // (1 + explode_link_strain) rest length, or a node faster than explode_speed_m_per_s is an
@@ -100,6 +104,9 @@ struct ProgramRopesResult {
   double time_step_s = 0.0;     // internal step upper bound from the rule above
   double max_link_speed_m_per_s = 0.0;
   long steps = 0;               // internal steps along the program
+  // Step lengths used along the program: the rule applied per report interval to the links near
+  // the ropes (at most time_step_s' bound when a fast link is near, up to max_time_step_s).
+  double min_step_used_s = 0.0, max_step_used_s = 0.0;
   double bend_radius_limit_m = 0.0;  // the largest limit of the ropes
   SettleResult scan_settle, start_settle;
   double seconds = 0.0;          // wall time, diagnostic only

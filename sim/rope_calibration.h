@@ -10,6 +10,20 @@
 // settles); the objective is the mean distance over radius. The starting material is evaluated
 // too and kept when nothing beats it. Each rope is calibrated alone (ropes do not touch in the
 // model).
+//
+// What the sim-to-scan figure measures (demo cell and the small demo cell of the build test,
+// 2026-12-12, against the synth's truth/harness.json). The synth drapes each dynamic harness with
+// this same rope model (drapeRope, sim/cell_scene.cpp: trunk first, branches hung from it as
+// hinges), so with the right inputs the twin's rope reproduces the scan: the elbow loop (c1-c2)
+// settles 0.32-0.34 radii from the reconstructed centerline (0.27-0.32 from the truth) before
+// calibration, 0.20-0.22 after. The 8-radii figures of earlier builds had two causes: (1) the
+// twin simulated a branched harness's first branch only, between its first and last clamps,
+// with the length of all branches (fixed: the trunk of sim/rope_trunk.h, length from the scanned
+// trunk through the clamps); (2) the segmentation splits the forearm tree (trunk c3-J-c4, branch
+// J-c5): its c3-J piece goes to the elbow loop's segment and a static one, so the twin has a
+// harness c4-c5 through J whose junction nothing holds up. That rope sags 17-18 radii below its
+// scan (8 after calibration makes it stiff and short): the sim-to-scan check is right to flag a
+// twin whose harness topology is wrong; the fix belongs to the segmentation.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,9 +41,12 @@ namespace twin::sim {
 struct RopeCalibrationParams {
   double min_stiffness_Nm2 = 0.005;
   double max_stiffness_Nm2 = 5.0;
-  int stiffness_evaluations = 10;
+  // Golden-section steps: 6 on log10(EI) narrow three decades to a factor of 2.6 (the objective
+  // is flat there: a factor of 2 in EI moves a dress pack by a fraction of its radius), 4 on the
+  // rest length narrow +-2 % to +-0.6 %. 11 settles per harness with the initial one (was 17).
+  int stiffness_evaluations = 6;
   double length_uncertainty = 0.02;  // fraction of the scanned length either way
-  int length_evaluations = 6;        // 0: keep the scanned length
+  int length_evaluations = 4;        // 0: keep the scanned length
   double time_step_s = 0.002;
   int solver_iterations = 40;
   double max_segment_length_m = 0.02;

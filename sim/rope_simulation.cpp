@@ -106,6 +106,9 @@ struct RopeWorld::Impl {
     info.m_gravity = toBt(p.gravity);  // soft bodies ignore setGravity (LIBRARY_NOTES)
     info.air_density = 0;              // no aerodynamics: drag is the rope's damping
     // The world constructor's Initialize() set the voxel to 0.25 m; set ours, then Reset().
+    // Initialize() also sizes the cell hash: Bullet's 2383 buckets give chains of ten and more
+    // once a rope has swept tens of thousands of cells along a program.
+    info.m_sparsesdf.Initialize(kSdfHashBuckets, 4 * kSdfCellBudget);
     info.m_sparsesdf.setDefaultVoxelsz(p.sdf_voxel_m);
     info.m_sparsesdf.Reset();
   }
@@ -118,6 +121,27 @@ struct RopeWorld::Impl {
     colliders.clear();
     world.reset();
   }
+
+  // Bullet's sparse SDF caches 4x4x4 GJK distances per cell in each convex piece's own frame, so a
+  // cell stays valid while the piece moves. Its GarbageCollect() (lifetime 256 steps), called every
+  // step, dropped the cells a rope had left a quarter second ago and rebuilt them with 64 GJK
+  // queries each when it came back (a third of the run time). Cells are pure functions of the
+  // shape and the cell index, so keeping them longer changes no result: age them every step and
+  // collect only when the cache grows past kSdfCellBudget cells (about 600 bytes each).
+  static constexpr int kSdfCellBudget = 60000;
+  static constexpr int kSdfCellLifetime = 4000;  // steps
+  static constexpr int kSdfHashBuckets = 40009;   // prime
+  static constexpr int kSdfCollectEvery = 500;    // steps between collections over budget
+  void collectSdfGarbage() {
+    btSparseSdf<3>& sdf = world->getWorldInfo().m_sparsesdf;
+    if (sdf.ncells > kSdfCellBudget && sdf.puid - last_sdf_collect >= kSdfCollectEvery) {
+      sdf.GarbageCollect(kSdfCellLifetime);  // also advances puid
+      last_sdf_collect = sdf.puid;
+    } else {
+      ++sdf.puid;  // what GarbageCollect does besides collecting
+    }
+  }
+  int last_sdf_collect = 0;
 
   double dampingOf(const RopeData& r) const {
     return damping_override >= 0.0 ? damping_override : r.params.damping_per_s;
@@ -165,7 +189,7 @@ struct RopeWorld::Impl {
       }
     }
     world->stepSimulation(h, 0);  // maxSubSteps 0: exactly one step of h
-    world->getWorldInfo().m_sparsesdf.GarbageCollect();
+    collectSdfGarbage();
     time += h;
   }
 

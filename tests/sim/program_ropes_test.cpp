@@ -96,6 +96,36 @@ TEST(ProgramRopes, ClampsAreFollowedExactlyAndStrainStaysSmall) {
   EXPECT_GT(res.max_link_speed_m_per_s, 0.5);
 }
 
+// The step rule is applied per report interval to the links near the ropes: a fast arm far
+// above a rope hanging from the base does not shorten the steps; the same arm carrying the rope
+// does, down to the analytic bound at its peak speed.
+TEST(ProgramRopes, StepsShortenOnlyForFastLinksNearTheRopes) {
+  const RobotModel robot = testRobot();
+  const double angle = 2.0, duration = 0.3, radius = 0.015;
+  // Smoothstep: peak joint speed 1.5 angle / duration; the arm's farthest box corner is
+  // sqrt(0.6^2 + 0.04^2) m from the axis.
+  const double v_peak = 1.5 * angle / duration * std::sqrt(0.6 * 0.6 + 0.04 * 0.04);
+  ProgramRopesParams p;
+  p.settle_at_scan = false;
+  RopeSpec under_base = testRope(robot);
+  under_base.clamp_b = {"c2", robot.linkIndex("base"), clampPointingDown(Eigen::Vector3d(0.08, 0, -0.12))};
+  under_base.length_m = 0.4;
+  under_base.centerline = Catenary::between(Eigen::Vector3d(0, 0, 0.88), Eigen::Vector3d(0.08, 0, 0.88), 0.4).sample(30);
+  const ProgramRopesResult far = simulateProgramRopes(robot, Eigen::Isometry3d::Identity(), Eigen::VectorXd(),
+                                                      turn(angle, duration), {under_base}, {}, p);
+  const ProgramRopesResult near = simulateProgramRopes(robot, Eigen::Isometry3d::Identity(), Eigen::VectorXd(),
+                                                       turn(angle, duration), {testRope(robot)}, {}, p);
+  std::cout << "[ measured ] global step " << far.time_step_s << " s; far rope steps " << far.min_step_used_s << ".."
+            << far.max_step_used_s << " s (" << far.steps << "), near rope " << near.min_step_used_s << ".."
+            << near.max_step_used_s << " s (" << near.steps << "); 0.5 r / v_peak = " << 0.5 * radius / v_peak << " s\n";
+  EXPECT_LT(far.time_step_s, 0.0015);  // the global rule sees the arm's speed
+  EXPECT_NEAR(far.min_step_used_s, p.max_time_step_s, 1e-12);  // nothing fast near the rope
+  EXPECT_EQ(far.steps, std::lround(duration / p.max_time_step_s));
+  EXPECT_LE(near.min_step_used_s * v_peak, 0.5 * radius * 1.001);
+  EXPECT_LE(near.max_step_used_s, p.max_time_step_s + 1e-15);
+  EXPECT_GT(near.steps, far.steps);
+}
+
 TEST(ProgramRopes, SameInputGivesIdenticalRopesAndReportTimesAreHonoured) {
   const RobotModel robot = testRobot();
   ProgramRopesParams p;

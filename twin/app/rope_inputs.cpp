@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "sim/rope_trunk.h"
 #include "twin/core/error.h"
 #include "twin/core/point_io.h"
 #include "twin/core/program.h"
@@ -56,11 +57,30 @@ RopeRobotInputs loadRopeRobot(const TwinDescription& twin, const std::string& ro
       in.skipped.push_back(label + ": fewer than two clamps");
       continue;
     }
-    const TwinClamp* clamps[2] = {findClamp(twin, th.clamps.front()), findClamp(twin, th.clamps.back())};
+    std::vector<const TwinClamp*> all;
+    for (std::size_t k = 0; k < th.clamps.size(); ++k) {
+      const TwinClamp* c = findClamp(twin, th.clamps[k]);
+      if (!c) throw InputError(file, "harnesses[" + std::to_string(h) + "].clamps", "clamp", "a clamp of twin.json", "'" + th.clamps[k] + "'");
+      all.push_back(c);
+    }
+    // The rope is the harness's trunk: the longest path through its branch tree between two of
+    // its clamps (sim/rope_trunk.h). Earlier the first branch alone was simulated with the whole
+    // harness's length between its first and last clamps, which for a branched harness tied a
+    // branch that ends at a junction to a clamp it never reaches (8 radii of sim-to-scan error).
+    std::vector<sim::TrunkBranch> tree;
+    for (const TwinBranch& b : th.branches) tree.push_back({b.centerline, b.radius});
+    std::vector<Eigen::Vector3d> clamp_points;
+    for (const TwinClamp* c : all) clamp_points.push_back(c->T_world_clamp.translation());
+    sim::RopeTrunk trunk = sim::ropeTrunk(tree, clamp_points);
+    if (!trunk.found) {  // clamps not at distinct ends of the tree: the first branch, end to end
+      trunk.centerline = th.branches[0].centerline;
+      trunk.radius = th.branches[0].radius;
+      trunk.clamp_a = 0;
+      trunk.clamp_b = all.size() - 1;
+    }
+    const TwinClamp* clamps[2] = {all[trunk.clamp_a], all[trunk.clamp_b]};
     sim::RopeSpec s;
     for (int e = 0; e < 2; ++e) {
-      const std::string where = "harnesses[" + std::to_string(h) + "].clamps";
-      if (!clamps[e]) throw InputError(file, where, "clamp", "a clamp of twin.json", "'" + th.clamps[e == 0 ? 0 : th.clamps.size() - 1] + "'");
       const int link = in.model.linkIndex(clamps[e]->link);
       if (link < 0) throw InputError(file, "clamps '" + clamps[e]->name + "'", "link", "a link of " + robot->urdf, "'" + clamps[e]->link + "'");
       (e == 0 ? s.clamp_a : s.clamp_b) = sim::ClampAttachment{clamps[e]->name, link, clamps[e]->T_link_clamp};
@@ -68,10 +88,12 @@ RopeRobotInputs loadRopeRobot(const TwinDescription& twin, const std::string& ro
     s.harness_id = static_cast<int>(th.id);
     s.name = "harness_" + std::to_string(th.id);
     s.source = file;
-    // A branched dynamic harness is simulated along its first (main) branch.
-    s.centerline = th.branches[0].centerline;
-    s.radius = th.branches[0].radius;
-    s.length_m = th.length_m;
+    s.centerline = std::move(trunk.centerline);
+    s.radius = std::move(trunk.radius);
+    // Rest length: the scanned trunk plus the gaps between its ends and the clamp points
+    // (length_m 0 = the clamp a -> centerline -> clamp b polyline, sim/rope_spec.h). The harness's
+    // length_m sums every branch, which is not the trunk's length for a branched harness.
+    s.length_m = 0.0;
     s.material.mass_per_m = th.material.mass_per_m;
     s.material.bending_stiffness_Nm2 = th.material.bending_stiffness_Nm2;
     if (use_calibration && th.sim_to_scan) {

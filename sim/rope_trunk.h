@@ -1,0 +1,37 @@
+// The rope a dynamic harness is simulated as (sim/program_ropes.h simulates one rope per harness):
+// the path through the harness's branch tree between the two clamped ends that lie farthest apart
+// along the tree, its trunk. The other branches hang from the trunk and are not simulated (the
+// synth drapes the trunk first and hangs branches from it the same way, sim/cell_scene.cpp).
+//
+// Tree. Branches are the tree's edges (the reconstruction writes them end -> junction,
+// junction -> junction or end -> end); their endpoints, merged within join_tolerance_m, are its
+// vertices. Each clamp belongs to the vertex nearest to its point. Among all pairs of clamps on
+// distinct vertices, the one with the longest path (sum of branch polyline lengths) wins; ties go
+// to the first pair in clamp order. The centerline runs from clamp_a's vertex to clamp_b's, the
+// shared junction points once.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace twin::sim {
+
+struct TrunkBranch {
+  std::vector<Eigen::Vector3d> centerline;
+  std::vector<double> radius;  // per point, or one value, or empty (0)
+};
+
+struct RopeTrunk {
+  bool found = false;  // false: fewer than two clamps on distinct vertices of the tree
+  std::vector<Eigen::Vector3d> centerline;
+  std::vector<double> radius;  // per centerline point
+  std::size_t clamp_a = 0, clamp_b = 0;  // indices into the clamp points
+  std::vector<std::size_t> branches;     // the branches used, in path order
+  double length_m = 0.0;                 // of the centerline polyline
+};
+
+RopeTrunk ropeTrunk(const std::vector<TrunkBranch>& branches, const std::vector<Eigen::Vector3d>& clamp_points,
+                    double join_tolerance_m = 1e-4);
+
+}  // namespace twin::sim
