@@ -23,6 +23,7 @@
 #include "collision/collision_scene.h"
 #include "collision/environment_distance_field.h"
 #include "collision/interference_events.h"
+#include "collision/joint_speed_spans.h"
 #include "twin/core/kinematics.h"
 #include "twin/core/program.h"
 #include "twin/core/robot_loader.h"
@@ -179,28 +180,33 @@ int main(int argc, char** argv) {
     }
     return s;
   };
+  // Speed bounds per span of the program (collision/joint_speed_spans.h); rope nodes move with
+  // their carrier links: their largest speed on a 1 ms sweep of each span, with 20 % slack.
   twin::SceneMotion motion;
   Eigen::VectorXd vmax = Eigen::VectorXd::Zero(robot.dof());
   for (const auto& s : timed.steps) {
     if (s.profile.cruise_end_s > 0) vmax = vmax.cwiseMax(s.profile.delta.cwiseAbs() / s.profile.cruise_end_s);
   }
   motion.joint_speed_max.push_back(vmax);
-  // Rope nodes move with their carrier links: their largest speed on a 1 ms sweep, with 20 % slack.
-  double rope_speed = 0;
-  {
-    twin::SceneState prev = state_at(0.0);
-    for (double time = 0.001; time <= timed.duration(); time += 0.001) {
+  auto ropeSpeed = [&](double a, double b) {
+    double v = 0;
+    twin::SceneState prev = state_at(a);
+    const int steps = std::max(1, int(std::ceil((b - a) / 0.001)));
+    for (int k = 1; k <= steps; ++k) {
+      const double time = a + (b - a) * k / steps;
       const twin::SceneState s = state_at(time);
       for (int r = 0; r < 2; ++r) {
-        for (int i = 0; i < rope_nodes; ++i) {
-          rope_speed = std::max(rope_speed, (s.rope_nodes[r][i] - prev.rope_nodes[r][i]).norm() / 0.001);
-        }
+        for (int i = 0; i < rope_nodes; ++i) v = std::max(v, (s.rope_nodes[r][i] - prev.rope_nodes[r][i]).norm() * steps / (b - a));
       }
       prev = s;
     }
-    rope_speed *= 1.2;
+    return 1.2 * v;
+  };
+  motion.rope_node_speed_max = ropeSpeed(0.0, timed.duration());
+  for (const twin::JointSpeedSpan& js : twin::programJointSpeedSpans(timed)) {
+    const double v = ropeSpeed(js.t0_s, js.t1_s);
+    motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {v, v}});
   }
-  motion.rope_node_speed_max = rope_speed;
   twin::ClearanceSamplingParams sp;
   t = Clock::now();
   const twin::ClearanceTimeline timeline = twin::sampleClearance(check_scene, state_at, 0, timed.duration(), motion, sp);
@@ -210,9 +216,11 @@ int main(int argc, char** argv) {
     return check_scene.clearance(p, twin::DistanceMethod::kFast, INFINITY);
   }, ip);
   const double wall = since(t);
-  std::printf("whole check: %.2f s program, %zu samples (step %.2f ms, tolerance %.1f mm), %zu pairs, %zu measurements, "
-              "%zu events: %.2f s wall = %.1fx real time (goal >= 20x)\n",
+  std::printf("whole check: %.2f s program, %zu adaptive samples (finest step %.2f ms, tolerance %.1f mm), %zu pairs, "
+              "%zu measurements, %zu events: %.2f s wall (distance queries %.2f s, posing %.2f s) = %.1fx real time "
+              "(goal >= 20x)\n",
               timed.duration(), timeline.times_s.size(), timeline.step_s * 1e3, sp.tolerance_m * 1e3, check_scene.pairs().size(),
-              timeline.measurements, events.size(), wall, timed.duration() / wall);
+              timeline.measurements, events.size(), wall, timeline.measure_seconds, timeline.state_seconds,
+              timed.duration() / wall);
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "collision/clearance_sampling.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,85 +11,224 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::vector<double> objectSpeeds(const CollisionScene& scene, const SceneMotion& motion) {
-  std::vector<double> v;
-  for (std::size_t o = 0; o < scene.objects().size(); ++o) {
-    v.push_back(scene.pointSpeedBound(int(o), motion.joint_speed_max, motion.rope_node_speed_max));
-  }
-  return v;
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-double pairSpeed(const std::vector<double>& v, const ObjectPair& p) {
-  return v[std::size_t(p.a)] + (p.b == kEnvironmentObject ? 0.0 : v[std::size_t(p.b)]);
+// Piecewise-constant closing-speed bounds of every pair over [t0, t1]: the breakpoints of the
+// motion's spans cut it into intervals, each with one speed bound per object.
+class PairSpeeds {
+ public:
+  PairSpeeds(const CollisionScene& scene, const SceneMotion& motion, double t0, double t1) : scene_(scene) {
+    edges_.push_back(t0);
+    for (const MotionSpan& s : motion.spans) {
+      for (double e : {s.t0_s, s.t1_s}) {
+        if (e > t0 && e < t1) edges_.push_back(e);
+      }
+    }
+    edges_.push_back(std::max(t0, t1));
+    std::sort(edges_.begin(), edges_.end());
+    edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
+    if (edges_.size() == 1) edges_.push_back(edges_.front());
+    const std::size_t objects = scene.objects().size();
+    for (std::size_t k = 0; k + 1 < edges_.size(); ++k) {
+      const double mid = 0.5 * (edges_[k] + edges_[k + 1]);
+      const MotionSpan* span = nullptr;
+      const auto it = std::upper_bound(motion.spans.begin(), motion.spans.end(), mid,
+                                       [](double t, const MotionSpan& s) { return t < s.t0_s; });
+      if (it != motion.spans.begin() && mid <= std::prev(it)->t1_s) span = &*std::prev(it);
+      const std::vector<Eigen::VectorXd>& joints =
+          span && span->joint_speed_max.size() == motion.joint_speed_max.size() ? span->joint_speed_max : motion.joint_speed_max;
+      std::vector<double> v(objects, 0.0);
+      for (std::size_t o = 0; o < objects; ++o) {
+        const int rope = scene.objects()[o].rope;
+        double rope_speed = motion.rope_node_speed_max;
+        if (rope >= 0 && span && std::size_t(rope) < span->rope_node_speed_max.size()) rope_speed = span->rope_node_speed_max[std::size_t(rope)];
+        v[o] = scene.pointSpeedBound(int(o), joints, rope_speed);
+      }
+      speed_.push_back(std::move(v));
+    }
+  }
+
+  std::size_t intervals() const { return speed_.size(); }
+  double rate(const ObjectPair& p, std::size_t k) const {
+    return speed_[k][std::size_t(p.a)] + (p.b == kEnvironmentObject ? 0.0 : speed_[k][std::size_t(p.b)]);
+  }
+  double maxRate(const ObjectPair& p) const {
+    double m = 0.0;
+    for (std::size_t k = 0; k < speed_.size(); ++k) m = std::max(m, rate(p, k));
+    return m;
+  }
+  std::size_t intervalOf(double t) const {
+    const auto it = std::upper_bound(edges_.begin(), edges_.end(), t);
+    const std::size_t k = it == edges_.begin() ? 0 : std::size_t(it - edges_.begin()) - 1;
+    return std::min(k, speed_.size() - 1);
+  }
+  // How far the pair can close over [ta, tb].
+  double closing(const ObjectPair& p, double ta, double tb) const {
+    double sum = 0.0;
+    for (std::size_t k = intervalOf(ta); k < speed_.size() && edges_[k] < tb; ++k) {
+      const double lo = std::max(ta, edges_[k]), hi = std::min(tb, edges_[k + 1]);
+      if (hi > lo) sum += rate(p, k) * (hi - lo);
+    }
+    return sum;
+  }
+  // The largest s with closing(t, t + s) <= budget; infinity when it never closes that much.
+  double advance(const ObjectPair& p, double t, double budget) const {
+    double left = budget, at = t;
+    for (std::size_t k = intervalOf(t); k < speed_.size(); ++k) {
+      const double v = rate(p, k), end = edges_[k + 1];
+      if (end <= at) continue;
+      if (v * (end - at) >= left) return at + left / v - t;
+      left -= v * (end - at);
+      at = end;
+    }
+    return kInf;
+  }
+
+ private:
+  const CollisionScene& scene_;
+  std::vector<double> edges_;
+  std::vector<std::vector<double>> speed_;  // [interval][object]
+};
+
+void record(ClearanceTimeline& out, std::size_t p, const PairClearance& c, double t) {
+  out.clearance[p].push_back(c.clearance);
+  out.exact[p].push_back(c.exact ? 1 : 0);
+  if (c.clearance < out.at_min[p].clearance) {
+    out.at_min[p] = c;
+    out.time_of_min_s[p] = t;
+  }
+}
+
+void checkCount(double count, std::size_t max_samples) {
+  if (count > double(max_samples)) {
+    throw std::invalid_argument("sampling needs " + std::to_string(std::size_t(count)) + " samples, more than " +
+                                std::to_string(max_samples));
+  }
+}
+
+// Every pair at every sample of the fine fixed step (the reference).
+void sampleExhaustive(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1,
+                      const ClearanceSamplingParams& params, ClearanceTimeline& out) {
+  const double span = std::max(0.0, t1 - t0);
+  const double count = std::ceil(span / out.step_s - 1e-9) + 1.0;
+  checkCount(count, params.max_samples);
+  const std::size_t n = std::size_t(count);
+  for (std::size_t k = 0; k < n; ++k) out.times_s.push_back(k + 1 == n ? t1 : t0 + double(k) * out.step_s);
+  if (n == 1) out.times_s[0] = t0;
+  const double exact_below = params.safety_margin_m + params.exact_band_m;
+  for (std::size_t k = 0; k < n; ++k) {
+    auto t_state = std::chrono::steady_clock::now();
+    scene.setState(state_at(out.times_s[k]));
+    out.state_seconds += seconds(t_state);
+    const auto t_measure = std::chrono::steady_clock::now();
+    for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
+      record(out, p, scene.clearance(int(p), DistanceMethod::kExact, exact_below), out.times_s[k]);
+      ++out.measurements;
+    }
+    out.measure_seconds += seconds(t_measure);
+  }
+}
+
+// Conservative advancement (see the header).
+void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1, const PairSpeeds& speeds,
+                    const ClearanceSamplingParams& params, ClearanceTimeline& out) {
+  const std::size_t pairs = scene.pairs().size();
+  const double margin = params.safety_margin_m, tol = params.tolerance_m;
+  const double exact_below = margin + params.exact_band_m;
+  std::vector<double> last_bound(pairs, -kInf), last_value(pairs, kInf), last_time(pairs, t0), last_refresh(pairs, -kInf),
+      next_due(pairs, t0);
+  std::vector<char> active(pairs, 1), measured(pairs, 0);
+  double t = t0;
+  while (true) {
+    out.times_s.push_back(t);
+    checkCount(double(out.times_s.size()), params.max_samples);
+    const auto t_state = std::chrono::steady_clock::now();
+    scene.setState(state_at(t));
+    out.state_seconds += seconds(t_state);
+    const auto t_measure = std::chrono::steady_clock::now();
+    for (std::size_t p = 0; p < pairs; ++p) {
+      const ObjectPair& pair = scene.pairs()[p];
+      // Nothing of the pair moved since its last measurement: the same clearance (a cell's
+      // standing parts cost one measurement).
+      const double closed = measured[p] ? speeds.closing(pair, last_time[p], t) : kInf;
+      const bool refresh = t - last_refresh[p] >= params.refresh_s - 1e-12 && closed > 0.0;
+      if (closed == 0.0 || (t < next_due[p] - 1e-12 && !refresh)) {
+        // Far pairs hold the bound, >= margin until next_due (the budget was L - margin); active
+        // ones their last measurement, which is within the tolerance of the truth until next_due.
+        const double held = active[p] || closed == 0.0 ? last_value[p] : last_bound[p] - closed;
+        out.clearance[p].push_back(held);
+        out.exact[p].push_back(0);
+        ++out.skipped;
+        continue;
+      }
+      // Refreshes measure mesh pairs exactly (cheap enough); environment pairs stay at the field.
+      const double ask = pair.b == kEnvironmentObject || !refresh ? exact_below : kInf;
+      const PairClearance c = scene.clearance(int(p), DistanceMethod::kFast, ask);
+      ++out.measurements;
+      record(out, p, c, t);
+      last_bound[p] = c.lower_bound;
+      last_value[p] = c.clearance;
+      measured[p] = 1;
+      last_time[p] = t;
+      if (refresh) last_refresh[p] = t;
+      const double budget = c.lower_bound - margin;
+      active[p] = !(budget >= tol);
+      next_due[p] = t + speeds.advance(pair, t, active[p] ? tol : budget);
+    }
+    out.measure_seconds += seconds(t_measure);
+    if (t >= t1) break;
+    double next = std::min(t1, t + params.max_step_s);
+    for (std::size_t p = 0; p < pairs; ++p) {
+      next = std::min(next, next_due[p]);
+      // A refresh only when the pair moves (a standing pair keeps its value).
+      double refresh_due = last_refresh[p] + params.refresh_s;
+      if (refresh_due <= t) refresh_due = t + params.refresh_s;  // it stood still since
+      if (refresh_due < next && speeds.closing(scene.pairs()[p], t, refresh_due) > 0.0) next = refresh_due;
+    }
+    // A sample is always strictly later (float steps near t1 land on t1).
+    if (!(next > t)) next = std::nextafter(t, kInf);
+    if (t1 - next < 1e-9 * std::max(1.0, std::abs(t1))) next = t1;
+    t = next;
+  }
 }
 
 }  // namespace
 
 double clearanceSamplingStep(const CollisionScene& scene, const SceneMotion& motion, double tolerance,
                              double max_step_s, double* max_relative_speed) {
-  const std::vector<double> v = objectSpeeds(scene, motion);
-  double fastest = 0.0;
-  for (const ObjectPair& p : scene.pairs()) fastest = std::max(fastest, pairSpeed(v, p));
-  if (max_relative_speed) *max_relative_speed = fastest;
   if (!(tolerance > 0.0)) throw std::invalid_argument("sampling tolerance must be > 0");
+  double t0 = 0.0, t1 = 1.0;
+  if (!motion.spans.empty()) t0 = motion.spans.front().t0_s, t1 = std::max(t0, motion.spans.back().t1_s);
+  const PairSpeeds speeds(scene, motion, t0 - 1.0, t1 + 1.0);  // with the whole-motion bounds outside the spans
+  double fastest = 0.0;
+  for (const ObjectPair& p : scene.pairs()) fastest = std::max(fastest, speeds.maxRate(p));
+  if (max_relative_speed) *max_relative_speed = fastest;
   return fastest > 0.0 ? std::min(max_step_s, tolerance / fastest) : max_step_s;
 }
 
 ClearanceTimeline sampleClearance(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1,
                                   const SceneMotion& motion, const ClearanceSamplingParams& params) {
+  if (!(params.tolerance_m > 0.0)) throw std::invalid_argument("sampling tolerance must be > 0");
   ClearanceTimeline out;
   out.tolerance_m = params.tolerance_m;
   out.exhaustive = params.exhaustive;
-  double step = clearanceSamplingStep(scene, motion, params.tolerance_m, params.max_step_s, &out.max_relative_speed_mps);
-  if (params.exhaustive) step *= params.exhaustive_step_fraction;
-  out.step_s = step;
-  const double span = std::max(0.0, t1 - t0);
-  const double count = std::ceil(span / step - 1e-9) + 1.0;
-  if (count > double(params.max_samples)) {
-    throw std::invalid_argument("sampling needs " + std::to_string(std::size_t(count)) + " samples, more than " +
-                                std::to_string(params.max_samples));
-  }
-  const std::size_t n = std::size_t(count);
-  for (std::size_t k = 0; k < n; ++k) out.times_s.push_back(k + 1 == n ? t1 : t0 + double(k) * step);
-  if (n == 1) out.times_s[0] = t0;
-
-  const std::vector<double> v = objectSpeeds(scene, motion);
+  out.adaptive = !params.exhaustive;
+  t1 = std::max(t0, t1);
+  const PairSpeeds speeds(scene, motion, t0, t1);
+  double fastest = 0.0;
+  for (const ObjectPair& p : scene.pairs()) fastest = std::max(fastest, speeds.maxRate(p));
+  out.max_relative_speed_mps = fastest;
+  out.step_s = fastest > 0.0 ? std::min(params.max_step_s, params.tolerance_m / fastest) : params.max_step_s;
+  if (params.exhaustive) out.step_s *= params.exhaustive_step_fraction;
   const std::size_t pairs = scene.pairs().size();
-  out.clearance.assign(pairs, std::vector<double>(n, kInf));
-  out.exact.assign(pairs, std::vector<std::uint8_t>(n, 0));
+  out.clearance.assign(pairs, {});
+  out.exact.assign(pairs, {});
   out.at_min.assign(pairs, PairClearance{kInf, {}, {}, false, kInf});
   out.time_of_min_s.assign(pairs, t0);
-  std::vector<double> last_bound(pairs, -kInf), last_time(pairs, t0), last_refresh(pairs, -kInf);
-  const double exact_below = params.safety_margin_m + params.exact_band_m;
-  const DistanceMethod method = params.exhaustive ? DistanceMethod::kExact : DistanceMethod::kFast;
-
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t = out.times_s[k];
-    scene.setState(state_at(t));
-    for (std::size_t p = 0; p < pairs; ++p) {
-      const ObjectPair& pair = scene.pairs()[p];
-      const double bound = last_bound[p] - pairSpeed(v, pair) * (t - last_time[p]);
-      const bool refresh = t - last_refresh[p] >= params.refresh_s - 1e-12;
-      if (!params.exhaustive && bound > exact_below && !refresh) {
-        out.clearance[p][k] = bound;
-        ++out.skipped;
-        continue;
-      }
-      // Refreshes measure mesh pairs exactly (cheap enough); environment pairs stay at the field.
-      const double ask = params.exhaustive || pair.b == kEnvironmentObject || !refresh ? exact_below : kInf;
-      const PairClearance c = scene.clearance(int(p), method, ask);
-      ++out.measurements;
-      out.clearance[p][k] = c.clearance;
-      out.exact[p][k] = c.exact ? 1 : 0;
-      last_bound[p] = c.lower_bound;
-      last_time[p] = t;
-      if (refresh) last_refresh[p] = t;
-      if (c.clearance < out.at_min[p].clearance) {
-        out.at_min[p] = c;
-        out.time_of_min_s[p] = t;
-      }
-    }
-  }
+  if (params.exhaustive) sampleExhaustive(scene, state_at, t0, t1, params, out);
+  else sampleAdaptive(scene, state_at, t0, t1, speeds, params, out);
   return out;
 }
 

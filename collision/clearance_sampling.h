@@ -1,15 +1,22 @@
-// Clearance of every checked pair of a CollisionScene along a motion, at a step chosen so that no
-// contact is missed: with v_o the largest speed of any point of object o (links: joint speed bounds
-// times the reach from each joint, CollisionScene::pointSpeedBound; ropes: the fastest node), the
-// step is h = tolerance / max over pairs (v_a + v_b), so between two samples no pair moves closer by
-// more than `tolerance`. A contact deeper than the tolerance, or a dip below the margin by more than
-// it, therefore shows at a sample.
+// Clearance of every checked pair of a CollisionScene along a motion, sampled so that no contact is
+// missed. Speed bounds: v_o(t) bounds the speed of every point of object o (links: the joint speed
+// bounds of the span holding t times the reach from each joint, CollisionScene::pointSpeedBound;
+// ropes: the fastest node of that rope in the span), piecewise constant over the motion's spans
+// (per program step, per rope state interval), so a pair (a, b) cannot close faster than
+// v_a(t) + v_b(t) and its clearance at t >= t0 is at least L - integral_{t0}^{t} (v_a + v_b), with
+// L a lower bound measured at t0.
 //
-// Far pairs are not measured at every sample: after a measurement with lower bound L at time t0 the
-// pair cannot be closer than L - (v_a + v_b)(t - t0), and it is measured again only when that bound
-// drops below margin + exact_band, or every refresh_s for the timeline. Skipped samples hold the
-// lower bound (exact flag 0). The exhaustive reference measures every pair at every sample of a
-// step `exhaustive_step_fraction` times smaller, with DistanceMethod::kExact (no distance field).
+// Conservative advancement (the fast path): after a measurement with lower bound L, a pair with
+// L - margin >= tolerance is not measured again until that integral reaches L - margin (it cannot
+// reach the margin before; skipped samples hold the bound, which stays >= margin) or refresh_s has
+// passed (for the timeline). A pair closer than that is "active": it is measured at every sample,
+// and samples are spaced so that no active pair moves closer by more than `tolerance` between two
+// of them. So a dip below the margin is never missed, and inside one (an event) consecutive samples
+// differ by at most the tolerance. Samples fall where some pair needs one (adaptive: large steps
+// while everything is far, waits cost nothing); max_step_s caps the gap for the timeline.
+//
+// The exhaustive reference measures every pair at every sample of a step `exhaustive_step_fraction`
+// times the tolerance step, with DistanceMethod::kExact (no distance field).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,10 +30,20 @@
 
 namespace twin {
 
+// Speed bounds over one span of time [t0_s, t1_s].
+struct MotionSpan {
+  double t0_s = 0.0, t1_s = 0.0;
+  std::vector<Eigen::VectorXd> joint_speed_max;  // per robot, per actuated joint (rad/s, m/s)
+  std::vector<double> rope_node_speed_max;       // per rope (m/s); empty: SceneMotion's bound
+};
+
 // Bounds on how fast things move over the checked span.
 struct SceneMotion {
-  std::vector<Eigen::VectorXd> joint_speed_max;  // per robot, per actuated joint (rad/s, m/s)
-  double rope_node_speed_max = 0.0;              // m/s
+  std::vector<Eigen::VectorXd> joint_speed_max;  // per robot: over the whole motion
+  double rope_node_speed_max = 0.0;              // m/s, every rope, the whole motion
+  // Optional tighter bounds per span: sorted, non-overlapping. Time not covered by a span uses the
+  // whole-motion bounds above.
+  std::vector<MotionSpan> spans;
 };
 
 struct ClearanceSamplingParams {
@@ -43,10 +60,11 @@ struct ClearanceSamplingParams {
 using SceneStateAt = std::function<SceneState(double t)>;
 
 struct ClearanceTimeline {
-  double step_s = 0.0;
+  double step_s = 0.0;  // the finest step: tolerance / max_relative_speed_mps (times the fraction)
   double tolerance_m = 0.0;
-  double max_relative_speed_mps = 0.0;  // max over pairs of v_a + v_b
+  double max_relative_speed_mps = 0.0;  // max over pairs and spans of v_a + v_b
   bool exhaustive = false;
+  bool adaptive = false;  // fast path: samples spaced by conservative advancement
   std::vector<double> times_s;
   std::vector<std::vector<double>> clearance;   // [pair][sample], m
   std::vector<std::vector<std::uint8_t>> exact;  // [pair][sample]: 1 measured, 0 lower bound
@@ -54,13 +72,15 @@ struct ClearanceTimeline {
   std::vector<double> time_of_min_s;            // per pair
   std::size_t measurements = 0;                 // pair distance queries made
   std::size_t skipped = 0;                      // pair samples filled from the bound
+  double measure_seconds = 0.0;                 // wall time in the distance queries (diagnostic)
+  double state_seconds = 0.0;                   // wall time in state_at + setState (diagnostic)
 };
 
-// The step for `tolerance` (see above), at most max_step_s; t1 - t0 when nothing moves.
+// The finest step for `tolerance` (see above), at most max_step_s; max_step_s when nothing moves.
 double clearanceSamplingStep(const CollisionScene& scene, const SceneMotion& motion, double tolerance,
                              double max_step_s, double* max_relative_speed = nullptr);
 
-// Samples [t0, t1] at the step (the last sample exactly at t1). The scene is left posed at t1.
+// Samples [t0, t1] (the first sample at t0, the last exactly at t1). The scene is left posed at t1.
 // Throws std::invalid_argument when more than max_samples samples would be needed.
 ClearanceTimeline sampleClearance(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1,
                                   const SceneMotion& motion, const ClearanceSamplingParams& params);

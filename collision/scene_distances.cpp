@@ -206,11 +206,13 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     return hit.distance;
   };
   double upper = kInf;
-  std::vector<double> field_value;
+  // Per sample: the exact distance to its nearest point (kInf when farther than needed), which
+  // bounds the object's clearance within the sample's offset: n_i - o_i <= clearance <= n_i - r_i.
+  std::vector<double> nearest_d;
   if (method == DistanceMethod::kFast) {
     const double lb_sphere = field.approximate(centre) - err - bound_r;
     if (lb_sphere > exact_below) return notMeasured(lb_sphere, lb_sphere);
-    field_value.resize(x.size());
+    std::vector<double> field_value(x.size());
     double estimate = kInf, lower = kInf;
     for (std::size_t i = 0; i < x.size(); ++i) {
       field_value[i] = field.approximate(x[i]);
@@ -218,11 +220,19 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
       lower = std::min(lower, field_value[i] - err - offset[i]);
     }
     if (lower > exact_below) return notMeasured(estimate, lower);
+    // The field is only good to a voxel diagonal: the k-d tree tightens the bound to the sample
+    // offsets, looking only at the samples the field cannot rule out.
+    nearest_d.assign(x.size(), kInf);
+    double tight = kInf;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (field_value[i] - radius_of[i] > estimate + 2.0 * err) continue;
-      const EnvironmentPoint n = field.nearest(x[i]);
-      if (n.found) upper = std::min(upper, n.distance - radius_of[i]);
+      if (field_value[i] - err - offset[i] > exact_below) continue;
+      const EnvironmentPoint n = field.nearest(x[i], exact_below + offset[i]);
+      if (!n.found) continue;
+      nearest_d[i] = n.distance;
+      upper = std::min(upper, n.distance - radius_of[i]);
+      tight = std::min(tight, n.distance - offset[i]);
     }
+    if (!(tight <= exact_below)) return notMeasured(std::min(estimate, upper), std::min(tight, exact_below));
   } else {
     const EnvironmentPoint n = field.nearest(centre);
     if (!n.found) return notMeasured(kInf, kInf);
@@ -236,7 +246,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   std::vector<std::pair<double, std::uint32_t>> candidates;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double r = upper + offset[i];
-    if (!field_value.empty() && field_value[i] - err > r) continue;
+    if (!nearest_d.empty() && nearest_d[i] > r) continue;  // no point of the ball is nearer than n_i
     hits.clear();
     field.pointsWithin(x[i], r, hits);
     for (std::uint32_t h : hits) {

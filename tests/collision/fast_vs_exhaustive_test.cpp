@@ -14,6 +14,7 @@
 #include "collision/clearance_sampling.h"
 #include "collision/collision_scene.h"
 #include "collision/interference_events.h"
+#include "collision/joint_speed_spans.h"
 #include "collision_test_scenes.h"
 #include "test_paths.h"
 #include "twin/core/robot_loader.h"
@@ -61,6 +62,9 @@ TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
     if (s.profile.cruise_end_s > 0) vmax = vmax.cwiseMax(s.profile.delta.cwiseAbs() / s.profile.cruise_end_s);
   }
   motion.joint_speed_max.push_back(vmax * (1 + 1e-9));
+  // Per-span bounds (the ones `twin check` uses): the fast path steps by them, the reference's
+  // fixed step comes from the fastest span of its window.
+  for (const JointSpeedSpan& js : programJointSpeedSpans(timed)) motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {}});
   const SceneStateAt at = [&](double t) {
     SceneState s;
     s.q.push_back(timed.position(t));

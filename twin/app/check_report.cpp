@@ -100,7 +100,11 @@ std::string checkReportJson(const CheckRun& run) {
   j["measurements"] = run.timeline.measurements;
   j["skipped"] = run.timeline.skipped;
   j["notes"] = in.notes;
-  j["timing_s"] = Json{{"distance_field", run.field_seconds},
+  j["timing_s"] = Json{{"inputs", run.inputs_seconds},
+                       {"rope_simulation", in.ropes.simulate_seconds},
+                       {"distance_field", run.field_seconds},
+                       {"distance_queries", run.timeline.measure_seconds},
+                       {"posing", run.timeline.state_seconds},
                        {"sampling", run.sampling_seconds},
                        {"total", run.total_seconds},
                        {"program_seconds_per_wall_second",

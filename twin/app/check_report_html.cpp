@@ -192,8 +192,9 @@ std::string checkReportHtml(const CheckRun& run) {
        ")</td></tr><tr><th>program</th><td>" + esc(in.motion.source) + "</td></tr><tr><th>duration</th><td>" +
        num(in.motion.duration_s, 3) + " s</td></tr><tr><th>method</th><td>" +
        (run.options.exhaustive ? "exhaustive reference" : "fast (distance field + exact near the margin)") +
-       "</td></tr><tr><th>samples</th><td>" + std::to_string(run.timeline.times_s.size()) + " (step " +
-       num(run.timeline.step_s * 1000.0, 2) + " ms; no pair moves closer by more than " +
+       "</td></tr><tr><th>samples</th><td>" + std::to_string(run.timeline.times_s.size()) +
+       (run.timeline.adaptive ? " (adaptive, finest step " : " (step ") + num(run.timeline.step_s * 1000.0, 2) +
+       " ms; no pair moves closer by more than " +
        num(run.timeline.tolerance_m * 1000.0, 1) + " mm between samples)</td></tr><tr><th>safety margin</th><td>" +
        num(run.safety_margin_m * 1000.0, 1) + " mm</td></tr><tr><th>minimum clearance</th><td>" +
        num(run.min_clearance_m * 1000.0, 1) + " mm at " + num(run.time_of_min_s, 3) + " s" +

@@ -1,6 +1,7 @@
 // The rope states `twin check` measures: from a ropes.json (`twin simulate`, or --ropes FILE), or
 // from the rope simulation (sim/program_ropes.h) run here at the report rate.
 #include <algorithm>
+#include <chrono>
 
 #include "sim/environment_boxes.h"
 #include "sim/program_ropes.h"
@@ -63,7 +64,9 @@ CheckInputs loadCheckInputs(const fs::path& twin_dir, const std::string& program
   if (!ropes_file.empty()) {
     in.ropes = readRopesJson(ropes_file);
   } else if (simulate_ropes) {
+    const auto start = std::chrono::steady_clock::now();
     in.ropes = simulate(in);
+    in.ropes.simulate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   if (in.ropes.ropes.empty()) {
     bool dynamic = false;

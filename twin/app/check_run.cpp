@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "twin/app/internal/check_motion_spans.h"
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
 
@@ -68,6 +69,7 @@ CheckRun runCheck(const CheckOptions& options) {
   run.options = options;
   run.inputs = loadCheckInputs(options.twin_dir, options.program, options.ropes_file,
                                options.simulate_ropes);
+  run.inputs_seconds = seconds(start);
   CheckInputs& in = run.inputs;
   run.safety_margin_m = in.twin.safety_margin_m;
 
@@ -127,6 +129,7 @@ CheckRun runCheck(const CheckOptions& options) {
                                                                : Eigen::VectorXd::Zero(in.robots[r].model.dof()));
   }
   motion.rope_node_speed_max = in.ropes.node_speed_max;
+  motion.spans = checkMotionSpans(in);
   ClearanceSamplingParams sp;
   sp.tolerance_m = options.tolerance_m;
   sp.safety_margin_m = run.safety_margin_m;

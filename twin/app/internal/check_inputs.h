@@ -57,6 +57,7 @@ struct CheckRopes {
   double bend_radius_limit_m = 0.0;
   std::vector<CheckRope> ropes;
   double node_speed_max = 0.0;  // m/s, from consecutive states
+  double simulate_seconds = 0.0;  // wall time of the rope simulation (0 when read), diagnostic
 
   // Node positions of rope r at time t (linear between states, clamped outside).
   std::vector<Eigen::Vector3d> at(std::size_t rope, double t) const;

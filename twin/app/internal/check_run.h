@@ -42,7 +42,9 @@ struct CheckRun {
   int pair_of_min = -1;
   PairClearance at_min;
   bool pass = true;
-  double field_seconds = 0.0, sampling_seconds = 0.0, total_seconds = 0.0;  // wall, diagnostic
+  // Wall times, diagnostic: loading the inputs (with the rope simulation), the distance field,
+  // sampling and events, everything.
+  double inputs_seconds = 0.0, field_seconds = 0.0, sampling_seconds = 0.0, total_seconds = 0.0;
 
   SceneState stateAt(double t) const;
 };
