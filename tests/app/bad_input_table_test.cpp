@@ -255,6 +255,9 @@ std::vector<BadInputCase> badInputCases() {
                "vertex index: expected 1\\.\\.3 or -1\\.\\.-3, found '4'"),
       meshCase("obj_nan_vertex", "m.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", "line 3",
                "vertex coordinate: expected a finite number"),
+      // fixed (fuzz/mesh_fuzz.cpp): NUL bytes after an unreadable mtllib crashed assimp's parser.
+      meshCase("obj_nul_byte", "m.obj", std::string("mtllib a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 \0\n", 43), "line 5, byte 41",
+               "OBJ text: expected text without NUL bytes"),
       // fixed: with \r-only line ends the face checks never ran; assimp's message had no line.
       meshCase("obj_cr_only_face_index_zero", "m.obj", "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 0\r", "line 4",
                "vertex index: expected an index from 1"),

@@ -224,6 +224,14 @@ void checkObj(const fs::path& file, const std::string& data) {
       if (end == std::string::npos) end = data.size();
       std::string text = data.substr(pos, end - pos);
       ++number;
+      // OBJ is text. assimp 5.2.5's OBJ parser writes through a wild pointer on some lines with
+      // NUL bytes after a material library it could not read (found by fuzz/mesh_fuzz.cpp; the
+      // corpus keeps the input), and no OBJ writer puts one there: refused, also in comments.
+      const std::size_t nul = text.find('\0');
+      if (nul != std::string::npos) {
+        throw InputError(file.string(), lineRef(number) + ", byte " + std::to_string(pos + nul), "OBJ text",
+                         "text without NUL bytes", "a NUL byte");
+      }
       pos = end + (data.compare(end, 2, "\r\n") == 0 ? 2 : 1);
       const std::size_t hash = text.find('#');
       if (hash != std::string::npos) text.resize(hash);
