@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "small_demo_cell.h"
 #include "test_paths.h"
 #include "twin/app/internal/twin_json.h"
 #include "twin/core/robot_loader.h"
@@ -34,20 +35,9 @@ TwinRun runTwin(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, test::readFileBytes(out), test::readFileBytes(err)};
 }
 
-std::string replaceOnce(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
-// The demo cell without its program, at the truth pose as the rough pose, coarser stations.
+// The small demo cell (small_demo_cell.h) through `twin synth`.
 fs::path smallCell(const fs::path& dir) {
-  std::string yaml = test::readFileBytes(test::sourceDir() / "scenarios/demo/cell.yaml");
-  yaml = replaceOnce(yaml, "../../assets/robots/ht_r6/ht_r6.urdf", (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string());
-  yaml = replaceOnce(yaml, "  - {name: weld_fixture, robot: r1, file: programs/weld_fixture.yaml}\n", "");
-  yaml = replaceOnce(yaml, "programs:\n", "");
-  for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.07", "step_deg: 0.12");
+  const std::string yaml = test::smallDemoCellYaml();
   fs::create_directories(dir / "src");
   std::ofstream(dir / "src/cell.yaml") << yaml;
   const TwinRun r = runTwin("--quiet synth " + (dir / "src/cell.yaml").string() + " --out " + (dir / "synth").string(), dir);
@@ -57,7 +47,7 @@ fs::path smallCell(const fs::path& dir) {
 
 fs::path variant(const fs::path& synth, const std::string& from, const std::string& to) {
   const fs::path cell = synth / "variant_cell.yaml";
-  std::ofstream(cell) << replaceOnce(test::readFileBytes(synth / "cell.yaml"), from, to);
+  std::ofstream(cell) << test::replaceOnceInCell(test::readFileBytes(synth / "cell.yaml"), from, to);
   return cell;
 }
 
