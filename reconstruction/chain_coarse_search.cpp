@@ -225,6 +225,19 @@ std::vector<double> jointSweep(const Joint& j, const std::optional<double>& gues
   return out;
 }
 
+// The coarser sweep of joint qi + 1 that the lookahead scores each angle of joint qi with (empty
+// when qi is the last joint or the lookahead is off).
+std::vector<double> lookaheadSweep(const RobotModel& robot, int qi, const std::optional<Eigen::VectorXd>& q_guess,
+                                   const CoarseSearchParams& prm) {
+  if (qi + 1 >= robot.dof() || prm.lookahead_step_deg <= 0.0) return {};
+  CoarseSearchParams lp = prm;
+  lp.joint_step_deg = prm.lookahead_step_deg;
+  lp.joint_step_m = prm.joint_step_m * prm.lookahead_step_deg / prm.joint_step_deg;
+  bool circular = false;
+  return jointSweep(robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi + 1)])],
+                    q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, circular);
+}
+
 // Local minima of a score curve, best first, at least `separation` samples apart; a flat curve gives
 // evenly spaced samples instead.
 std::vector<std::size_t> pickAngles(const std::vector<double>& s, bool circular, int count, int separation,
@@ -319,15 +332,7 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
     // with its own links plus the best placement of the next joint's links over a coarser sweep, so a
     // link that is round about its axis (a forearm roll) is decided by what it carries.
     const bool lookahead = qi + 1 < robot.dof() && prm.lookahead_step_deg > 0.0;
-    std::vector<double> inner;
-    if (lookahead) {
-      CoarseSearchParams lp = prm;
-      lp.joint_step_deg = prm.lookahead_step_deg;
-      lp.joint_step_m = prm.joint_step_m * prm.lookahead_step_deg / prm.joint_step_deg;
-      bool inner_circular = false;
-      inner = jointSweep(robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi + 1)])],
-                         q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, inner_circular);
-    }
+    const std::vector<double> inner = lookaheadSweep(robot, qi, q_guess, prm);
     const std::vector<int>* next_links = lookahead ? &groups.groups[std::size_t(2 + qi)] : nullptr;
     const int stride = std::max(1, prm.lookahead_sample_stride);
     std::vector<Beam> next;
@@ -394,16 +399,8 @@ double resweepJoint(const RobotModel& robot, const LinkSurfaceSamples& samples, 
   std::vector<double> sweep = jointSweep(joint, q_guess ? std::optional<double>((*q_guess)[qi]) : std::nullopt, prm, circular);
   sweep.insert(sweep.begin(), q[qi]);  // the current angle first: it wins ties
   const bool lookahead = qi + 1 < robot.dof() && prm.lookahead_step_deg > 0.0;
-  std::vector<double> inner;
-  if (lookahead) {
-    CoarseSearchParams lp = prm;
-    lp.joint_step_deg = prm.lookahead_step_deg;
-    lp.joint_step_m = prm.joint_step_m * prm.lookahead_step_deg / prm.joint_step_deg;
-    bool inner_circular = false;
-    inner = jointSweep(robot.joints[std::size_t(robot.actuated_joints[std::size_t(qi + 1)])],
-                       q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, inner_circular);
-    inner.push_back(q[qi + 1]);
-  }
+  std::vector<double> inner = lookaheadSweep(robot, qi, q_guess, prm);
+  if (lookahead) inner.push_back(q[qi + 1]);
   const std::vector<int>& links = groups.groups[std::size_t(1 + qi)];
   std::vector<double> ranked(sweep.size(), 0.0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sweep.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
