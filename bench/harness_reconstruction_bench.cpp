@@ -227,6 +227,17 @@ int main(int argc, char** argv) {
                   "interpolated %zu/%zu\n",
                   radius.mean, radius.min, radius.max, centre.mean, centre.max, interpolated,
                   r.branches[0].interpolated.size());
+      {  // where the radius is smallest against the truth: inside a fitted span or a guessed one
+        const HarnessBranch& b = r.branches[0];
+        std::size_t worst = 0;
+        double worst_err = 1e300;
+        for (std::size_t i = 0; i < b.centerline.size(); ++i) {
+          const double err = b.radius_m[i] / nearestTruth(b.centerline[i], truth).second - 1.0;
+          if (err < worst_err) worst_err = err, worst = i;
+        }
+        std::printf("    smallest radius error %+.4f at arc %.3f of %.3f m (%s)\n", worst_err, b.arc_length_m[worst],
+                    b.arc_length_m.back(), b.interpolated[worst] ? "interpolated" : "fitted");
+      }
       Stats surface;
       const std::size_t stride = std::max<std::size_t>(1, indices.size() / 20000);
       for (std::size_t k = 0; k < indices.size(); k += stride) {

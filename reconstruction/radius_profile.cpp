@@ -22,6 +22,34 @@ double medianOf(std::vector<double> v) {
   return *mid;
 }
 
+// A guessed (interpolated) sample is never narrower than the measured samples around it: between
+// two fitted samples at least their linear interpolation, beyond the last one at least its value.
+// The spline alone extrapolates a trend past the last section (the clamp ends, where the cutting
+// planes meet the clamp) and its standard error holds only the noise, not that bias; a twin that
+// guesses too thin a harness hides interferences, one slightly too thick only reports them early.
+void holdGuessesAtMeasuredBounds(const std::vector<double>& s, RadiusProfile& out) {
+  const std::size_t n = out.radius_m.size();
+  std::size_t previous = n;  // last fitted sample before i
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out.interpolated[i]) {
+      previous = i;
+      continue;
+    }
+    std::size_t next = i + 1;
+    while (next < n && out.interpolated[next]) ++next;
+    double floor = 0.0;
+    if (previous < n && next < n) {
+      const double t = (s[i] - s[previous]) / std::max(s[next] - s[previous], 1e-12);
+      floor = (1.0 - t) * out.radius_m[previous] + t * out.radius_m[next];
+    } else if (previous < n) {
+      floor = out.radius_m[previous];
+    } else if (next < n) {
+      floor = out.radius_m[next];
+    }
+    out.radius_m[i] = std::max(out.radius_m[i], floor);
+  }
+}
+
 }  // namespace
 
 RadiusProfile smoothRadiusProfile(const std::vector<double>& s, const std::vector<double>& radius,
@@ -128,6 +156,7 @@ RadiusProfile smoothRadiusProfile(const std::vector<double>& s, const std::vecto
     out.fit_m[i] = fit;
     out.radius_m[i] = (fit + params.confidence_z * se) * (1.0 + params.relative_margin);
   }
+  holdGuessesAtMeasuredBounds(s, out);
   return out;
 }
 

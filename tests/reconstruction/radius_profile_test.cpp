@@ -58,6 +58,35 @@ TEST(RadiusProfile, GapIsBridgedAndMarked) {
   }
 }
 
+// A taper narrowing towards s = 0 with no sections over its first and last 10 cm (the clamp ends)
+// and a hole in the middle: a guess is never narrower than the measured bound beside it (the end
+// holds the nearest one, the hole at least the line between its two sides), where the spline alone
+// would carry the trend on past the last section.
+TEST(RadiusProfile, GuessesAreNeverNarrowerThanTheMeasuredBoundsBesideThem) {
+  Samples in = taper(1.0, 0.01, 0.020, 0.030, 0.0003, 5);
+  for (std::size_t i = 0; i < in.s.size(); ++i) {
+    if (in.s[i] < 0.1 || in.s[i] > 0.9 || (in.s[i] > 0.45 && in.s[i] < 0.55)) in.fitted[i] = false;
+  }
+  const RadiusProfile out = smoothRadiusProfile(in.s, in.r, in.fitted);
+  std::size_t first = 0, last = in.s.size() - 1;
+  while (!in.fitted[first]) ++first;
+  while (!in.fitted[last]) --last;
+  for (std::size_t i = 0; i < in.s.size(); ++i) {
+    ASSERT_EQ(out.interpolated[i], !in.fitted[i]) << i;
+    if (i < first) EXPECT_GE(out.radius_m[i], out.radius_m[first]) << i;
+    if (i > last) EXPECT_GE(out.radius_m[i], out.radius_m[last]) << i;
+  }
+  std::size_t a = 0;
+  while (in.s[a] <= 0.45) ++a;
+  std::size_t b = a;
+  while (!in.fitted[b]) ++b;
+  --a;  // the last fitted sample before the hole, b the first after it
+  for (std::size_t i = a + 1; i < b; ++i) {
+    const double t = (in.s[i] - in.s[a]) / (in.s[b] - in.s[a]);
+    EXPECT_GE(out.radius_m[i], (1.0 - t) * out.radius_m[a] + t * out.radius_m[b] - 1e-12) << i;
+  }
+}
+
 TEST(RadiusProfile, OutlyingSectionsAreDropped) {
   Samples in = taper(1.0, 0.01, 0.025, 0.025, 0.0003, 3);
   for (std::size_t i = 5; i < in.s.size(); i += 17) in.r[i] = 0.045;  // a clamp or a stray patch
