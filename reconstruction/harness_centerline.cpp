@@ -88,10 +88,11 @@ namespace {
 
 // Grows from `start` along `direction` (Algorithm 1 lines 22-28), skipping used centres.
 void growOneWay(const std::vector<Eigen::Vector3d>& centres, std::size_t start, Eigen::Vector3d direction,
-                const PolylineGrowthParams& params, std::vector<char>& used, std::vector<std::size_t>& out) {
+                const PolylineGrowthParams& params, std::vector<char>& used, std::vector<std::size_t>& out,
+                std::size_t max_steps = std::numeric_limits<std::size_t>::max()) {
   const double cos_max = std::cos(params.angle_deg * M_PI / 180.0);
   std::size_t current = start;
-  for (;;) {
+  for (std::size_t steps = 0; steps < max_steps; ++steps) {
     std::size_t best = centres.size();
     double best_distance = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < centres.size(); ++j) {
@@ -110,6 +111,29 @@ void growOneWay(const std::vector<Eigen::Vector3d>& centres, std::size_t start, 
     out.push_back(best);
     direction = centres[best] - centres[current];
     current = best;
+  }
+}
+
+// Carries the polyline across occlusion gaps: at each end, one step of up to bridge_distance_m
+// within theta_th of the end's direction, then ordinary growth (D_th) from there; repeated while
+// a gap is crossed. The front end is handled as the back end of the reversed line.
+void bridgeGaps(const std::vector<Eigen::Vector3d>& centres, const std::vector<Eigen::Vector3d>& tangents,
+                const PolylineGrowthParams& params, std::vector<char>& used, std::vector<std::size_t>& line) {
+  PolylineGrowthParams bridge = params;
+  bridge.distance_m = params.bridge_distance_m;
+  for (int side = 0; side < 2; ++side) {
+    for (;;) {
+      const std::size_t end = line.back();
+      Eigen::Vector3d direction = line.size() >= 2 ? Eigen::Vector3d(centres[end] - centres[line[line.size() - 2]])
+                                                   : Eigen::Vector3d(tangents[end] * (side == 0 ? 1.0 : -1.0));
+      if (!(direction.norm() > 0.0)) break;
+      std::vector<std::size_t> step;
+      growOneWay(centres, end, direction, bridge, used, step, /*max_steps=*/1);
+      if (step.empty()) break;
+      line.push_back(step.front());
+      growOneWay(centres, step.front(), centres[step.front()] - centres[end], params, used, line);
+    }
+    std::reverse(line.begin(), line.end());
   }
 }
 
@@ -152,6 +176,10 @@ std::vector<std::size_t> growLongestPolyline(const std::vector<Eigen::Vector3d>&
       best_length = length;
     }
   }
+  if (best.empty() || !(params.bridge_distance_m > params.distance_m)) return best;
+  std::fill(used.begin(), used.end(), 0);
+  for (std::size_t i : best) used[i] = 1;
+  bridgeGaps(centres, tangents, params, used, best);
   return best;
 }
 

@@ -37,6 +37,11 @@ ComponentFilterResult keepLargestComponents(const std::vector<Eigen::Vector3d>& 
 struct PolylineGrowthParams {
   double distance_m = 0.15;  // D_th
   double angle_deg = 45.0;   // theta_th
+  // Occlusion gaps (Sec. 5.1: the B-spline "smoothly interpolates missing segments"): where the
+  // longest polyline can grow no further within D_th, one step of up to this distance (still
+  // within theta_th of its last direction) crosses a gap left by a link or clamp in front of the
+  // harness, and growth goes on from there. 0: no bridging (the polyline stops at the gap).
+  double bridge_distance_m = 0.30;
 };
 
 // Grows a polyline from every centre (Algorithm 1 lines 19-30) and returns the longest, as
@@ -45,7 +50,8 @@ struct PolylineGrowthParams {
 // the middle reach both ends; a start whose e1 lies across the harness - a leaf about as long as
 // the harness is thick - starts towards its nearest centre instead). A centre is used once per
 // polyline. Longest = the most centres,
-// ties broken by the larger length and then the lower start index (deterministic).
+// ties broken by the larger length and then the lower start index (deterministic). The longest
+// one is then carried across occlusion gaps at both ends (bridge_distance_m).
 std::vector<std::size_t> growLongestPolyline(const std::vector<Eigen::Vector3d>& centres,
                                              const std::vector<Eigen::Vector3d>& tangents,
                                              const PolylineGrowthParams& params = {});

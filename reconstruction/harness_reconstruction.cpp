@@ -37,7 +37,7 @@ void validate(const PointCloud& cloud, const std::vector<std::size_t>& indices,
     }
   }
   const double values[] = {p.radius_margin, p.neighbour_radius_m, p.min_component_share, p.obb_max_length_m, p.growth_distance_m,
-                           p.growth_angle_deg,   p.section_step_m,      p.ransac_inlier_threshold_m,
+                           p.growth_angle_deg,   p.gap_bridge_distance_m,   p.section_step_m,      p.ransac_inlier_threshold_m,
                            p.radius_knot_spacing_m, p.radius_confidence_z, p.centerline_knot_spacing_m};
   for (double v : values) {
     if (!std::isfinite(v)) throw InternalError("reconstructHarness: non-finite parameter");
@@ -123,6 +123,7 @@ HarnessReconstruction reconstruct(const PointCloud& cloud, const std::vector<std
   cp.obb.max_length_m = p.obb_max_length_m;
   cp.growth.distance_m = p.growth_distance_m;
   cp.growth.angle_deg = p.growth_angle_deg;
+  cp.growth.bridge_distance_m = p.gap_bridge_distance_m;
   std::vector<CenterlineEnd> cends;
   for (const HarnessEnd& e : ends) cends.push_back({e.point, e.direction});
   const CenterlineEstimate estimate = estimateCenterline(points, cends, cp);

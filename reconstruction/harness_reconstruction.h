@@ -42,6 +42,8 @@ struct HarnessReconstructionParams {
   // Step 3 (Table 5): centres within D_th of the polyline's end, turning by less than theta_th.
   double growth_distance_m = 0.15;  // D_th
   double growth_angle_deg = 45.0;   // theta_th
+  // Occlusion gaps the polyline may cross in one step (harness_centerline.h); 0 or <= D_th: none.
+  double gap_bridge_distance_m = 0.30;
   // Sec. 5.2: the step between cutting planes along the centerline, and the fewest section points
   // a RANSAC circle is fitted to (fewer: the radius there is interpolated).
   double section_step_m = 0.01;

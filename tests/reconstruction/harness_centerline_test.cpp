@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 
@@ -36,6 +38,7 @@ TEST(HarnessCenterline, PolylineRespectsDistanceAndAngle) {
   c.emplace_back(0.2, 0.3, 0.0);
   for (std::size_t i = 0; i < c.size(); ++i) t.emplace_back(i >= 10 && i < 14 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX());
   PolylineGrowthParams p;  // D_th 0.15, theta_th 45
+  p.bridge_distance_m = 0.0;  // no gap crossing here (the next test)
   const auto line = growLongestPolyline(c, t, p);
   // The 90-degree turn stops the growth: the 10 centres along x.
   ASSERT_EQ(line.size(), 10u);
@@ -46,6 +49,33 @@ TEST(HarnessCenterline, PolylineRespectsDistanceAndAngle) {
   // With D_th 4 cm nothing links.
   p.distance_m = 0.04;
   EXPECT_EQ(growLongestPolyline(c, t, p).size(), 1u);
+}
+
+// An occlusion gap of 25 cm between two runs of centres along x: D_th (15 cm) stops the growth,
+// the bridge (30 cm, within theta_th) carries it across, in whichever run it started. A stray
+// centre 20 cm off at a right angle to the end stays out (theta_th), as does a run beyond 30 cm.
+TEST(HarnessCenterline, OcclusionGapsAreBridgedWithinTheAngle) {
+  std::vector<Eigen::Vector3d> c, t;
+  for (int i = 0; i < 6; ++i) c.emplace_back(0.05 * i, 0.0, 0.0);          // 0..5: x 0 .. 0.25
+  for (int i = 0; i < 4; ++i) c.emplace_back(0.50 + 0.05 * i, 0.0, 0.0);   // 6..9: x 0.50 .. 0.65
+  c.emplace_back(0.65, 0.20, 0.0);                                           // 10: at a right angle
+  for (int i = 0; i < 3; ++i) c.emplace_back(1.00 + 0.05 * i, 0.0, 0.0);   // 11..13: 35 cm on
+  for (std::size_t i = 0; i < c.size(); ++i) t.emplace_back(Eigen::Vector3d::UnitX());
+  PolylineGrowthParams p;
+  p.bridge_distance_m = 0.0;
+  EXPECT_EQ(growLongestPolyline(c, t, p).size(), 6u);  // the longer run alone
+  p.bridge_distance_m = 0.30;
+  const auto line = growLongestPolyline(c, t, p);
+  ASSERT_EQ(line.size(), 10u);
+  std::vector<std::size_t> sorted(line.begin(), line.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(sorted[i], i);
+  // Ordered along x (either way round).
+  const double sign = c[line.back()].x() > c[line.front()].x() ? 1.0 : -1.0;
+  for (std::size_t i = 1; i < line.size(); ++i) EXPECT_GT(sign * (c[line[i]].x() - c[line[i - 1]].x()), 0.0) << i;
+  // A bridge no longer than D_th is no bridge.
+  p.bridge_distance_m = 0.15;
+  EXPECT_EQ(growLongestPolyline(c, t, p).size(), 6u);
 }
 
 TEST(HarnessCenterline, OneSidedArcScanStaysNearTheAxis) {

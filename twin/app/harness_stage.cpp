@@ -43,7 +43,7 @@ constexpr double kEndNeighbourhoodM = 0.15;
 HarnessReconstructionParams readReconstructionParams(const CellConfig& cell) {
   const StageParams s = cell.stage("reconstruction");
   s.checkKnownKeys({"neighbour_radius_m", "min_component_share", "obb_min_points", "obb_max_length_m",
-                    "growth_distance_m", "growth_angle_deg", "section_step_m", "min_section_points",
+                    "growth_distance_m", "growth_angle_deg", "gap_bridge_distance_m", "section_step_m", "min_section_points",
                     "ransac_iterations", "min_points", "ransac_inlier_threshold_m", "radius_knot_spacing_m",
                     "radius_confidence_z", "refinement_passes", "centerline_knot_spacing_m", "topology"});
   HarnessReconstructionParams p;
@@ -55,6 +55,7 @@ HarnessReconstructionParams readReconstructionParams(const CellConfig& cell) {
   readReal(s, "obb_max_length_m", p.obb_max_length_m, 0.0, inf, true, "a number > 0");
   readReal(s, "growth_distance_m", p.growth_distance_m, 0.0, inf, true, "a number > 0");
   readReal(s, "growth_angle_deg", p.growth_angle_deg, 0.0, 180.0, true, "an angle in (0, 180] degrees");
+  readReal(s, "gap_bridge_distance_m", p.gap_bridge_distance_m, 0.0, inf, false, "a number >= 0 (0: no bridging)");
   readReal(s, "section_step_m", p.section_step_m, 0.0, inf, true, "a number > 0");
   readCount(s, "min_section_points", p.min_section_points, 3);
   readCount(s, "ransac_iterations", p.ransac_iterations, 1);
