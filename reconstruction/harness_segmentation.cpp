@@ -108,6 +108,7 @@ SegmentationResult segmentHarnesses(const PointCloud& cloud, const std::vector<P
 
   segmentation::DerivedThresholds th;
   th.bridge_radius = params.bridge_radius_m > 0 ? params.bridge_radius_m : d_min;
+  th.static_gap_max = params.static_gap_max_m > 0 ? params.static_gap_max_m : 3.0 * d_max;
   const double per_piece = (d_min / geometry.spacing_m) * (d_min / geometry.spacing_m) / 4.0;
   th.noise_min_points = params.noise_min_points > 0 ? params.noise_min_points
                                                     : std::max<std::int64_t>(10, std::int64_t(std::llround(per_piece)));
@@ -124,6 +125,7 @@ SegmentationResult segmentHarnesses(const PointCloud& cloud, const std::vector<P
   th.sigma = sigma_max;
   th.spacing = geometry.spacing_m;
   diag.bridge_radius_m = th.bridge_radius;
+  diag.static_gap_max_m = th.static_gap_max;
   diag.noise_min_points = th.noise_min_points;
   diag.touch_distance_m = th.touch_distance;
   diag.deflection_threshold_m = th.deflection_threshold;
@@ -206,6 +208,35 @@ SegmentationResult segmentHarnesses(const PointCloud& cloud, const std::vector<P
       }
       component = segmentation::bridgeComponents(cloud, component, count, join, candidates, th.bridge_radius,
                                                  result.clamp_planes, &count, &diag.bridged_components);
+    }
+  }
+  {
+    // A run still floating that lies along the links (its deflection quantile within the
+    // threshold) and continues a component that touches a link across an occlusion gap is part
+    // of that harness.
+    const std::vector<segmentation::ComponentFacts> facts =
+        segmentation::componentFacts(cloud, component, count, nearest, result.clamp_planes, th);
+    std::vector<std::vector<double>> distances(count);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t c = component[i];
+      if (c >= 0 && facts[std::size_t(c)].floating()) distances[std::size_t(c)].push_back(double(nearest.distance[i]));
+    }
+    std::vector<std::uint8_t> join(count, 0), target(count, 0);
+    bool any = false;
+    for (std::size_t c = 0; c < count; ++c) {
+      target[c] = facts[c].touches_link && !facts[c].far ? 1 : 0;
+      if (!facts[c].floating() || distances[c].size() < 3) continue;
+      std::vector<double>& d = distances[c];
+      const std::size_t k = std::min(d.size() - 1, std::size_t(params.deflection_quantile * double(d.size())));
+      std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(k), d.end());
+      join[c] = d[k] <= th.deflection_threshold ? 1 : 0;
+      any = any || join[c];
+    }
+    if (any) {
+      std::size_t joined = 0;
+      component = segmentation::joinAcrossGaps(cloud, component, count, join, target, th.bridge_radius,
+                                               th.static_gap_max, &count, &joined);
+      diag.bridged_components += joined;
     }
   }
   diag.components = count;

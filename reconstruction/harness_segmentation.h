@@ -78,6 +78,7 @@ struct SegmentationDiagnostics {
   double point_spacing_m = 0.0;           // typical spacing on the robot (m)
   double link_distance_m = 0.0;           // largest link point distance used
   double bridge_radius_m = 0.0;
+  double static_gap_max_m = 0.0;
   std::int64_t noise_min_points = 0;
   double touch_distance_m = 0.0;
   double deflection_threshold_m = 0.0;

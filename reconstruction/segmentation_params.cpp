@@ -37,7 +37,7 @@ void readCount(const StageParams& s, const char* key, std::int64_t& value, std::
 SegmentationParams segmentationParamsFrom(const StageParams& s) {
   s.checkKnownKeys({"harness_diameter_min_m", "harness_diameter_max_m", "max_link_distance_m", "link_distance_sigmas",
                     "link_distance_max_m", "link_height_sigmas", "noise_sigma_m", "height_radius_m",
-                    "edge_spacing_factor", "bridge_radius_m", "noise_min_points", "touch_distance_m",
+                    "edge_spacing_factor", "bridge_radius_m", "static_gap_max_m", "noise_min_points", "touch_distance_m",
                     "deflection_threshold_m", "deflection_quantile", "clamp_tolerance_m", "clamp_reach_m",
                     "clamp_min_points", "joint_plane_radius_m"});
   SegmentationParams p;
@@ -61,6 +61,7 @@ SegmentationParams segmentationParamsFrom(const StageParams& s) {
   readPositive(s, "height_radius_m", p.height_radius_m, true);
   readPositive(s, "edge_spacing_factor", p.edge_spacing_factor, false);
   readPositive(s, "bridge_radius_m", p.bridge_radius_m, true);
+  readPositive(s, "static_gap_max_m", p.static_gap_max_m, true);
   readCount(s, "noise_min_points", p.noise_min_points, 0);
   readPositive(s, "touch_distance_m", p.touch_distance_m, true);
   readPositive(s, "deflection_threshold_m", p.deflection_threshold_m, true);

@@ -41,6 +41,10 @@ struct SegmentationParams {
   // Pieces that touch no link but come within this of another piece join it (a harness cut by an
   // occluder, or seen by several stations); 0: d_min.
   double bridge_radius_m = 0.0;
+  // Static pieces of one link whose ends face each other across a gap no longer than this, each
+  // continuing the other's direction (within 45 degrees), are one pack that a link, clamp or other
+  // harness hid in between (the paper's occlusions, Sec. 1); 0: 3 * d_max.
+  double static_gap_max_m = 0.0;
   // Components with fewer points are noise; 0: a quarter of the points a harness piece as long
   // as it is thick shows, (d_min / spacing)^2 / 4, at least 10.
   std::int64_t noise_min_points = 0;

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "reconstruction/internal/segmentation_classes.h"
+#include "reconstruction/internal/piece_ends.h"
 #include "reconstruction/neighbour_search.h"
 
 namespace twin::segmentation {
@@ -350,13 +351,16 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
   }
 
   // Static pieces of one link that come within the bridge radius of each other (one pack seen by
-  // two stations, or cut where a dynamic harness crossed it) are one segment.
+  // two stations, or cut where a dynamic harness crossed it), or whose ends face each other across
+  // an occlusion gap (piece_ends.h), are one segment.
   {
     std::vector<std::size_t> statics;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       if (pieces[k].segment.kind == HarnessSegment::Kind::kStatic) statics.push_back(k);
     }
     DisjointSets sets(pieces.size());
+    std::vector<PieceEnds> ends;
+    for (std::size_t k : statics) ends.push_back(pieceEnds(cloud, pieces[k].points, th.bridge_radius));
     for (std::size_t a = 0; a < statics.size(); ++a) {
       const Piece& pa = pieces[statics[a]];
       std::vector<Eigen::Vector3f> pos;
@@ -372,6 +376,9 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
             sets.unite(std::uint32_t(statics[a]), std::uint32_t(statics[b]));
             break;
           }
+        }
+        if (piecesContinue(ends[a], ends[b], th.static_gap_max)) {
+          sets.unite(std::uint32_t(statics[a]), std::uint32_t(statics[b]));
         }
       }
     }
@@ -392,6 +399,22 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
     }
     pieces = std::move(merged_pieces);
   }
+  // A static piece still smaller than a noise component after the merges (a few points a rope's
+  // track or a joint plane cut off, stray points beside a link) is noise, not a segment: the twin
+  // would carry it as a harness it cannot reconstruct.
+  pieces.erase(std::remove_if(pieces.begin(), pieces.end(),
+                              [&](const Piece& piece) {
+                                if (piece.segment.kind != HarnessSegment::Kind::kStatic ||
+                                    std::int64_t(piece.points.size()) >= th.noise_min_points) {
+                                  return false;
+                                }
+                                for (std::size_t i : piece.points) {
+                                  result.label[i] = std::int32_t(PointLabel::kNoise);
+                                  result.instance[i] = -1;
+                                }
+                                return true;
+                              }),
+               pieces.end());
 
   // Ids in the order of each segment's first point: independent of map and thread order.
   std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.points.front() < b.points.front(); });

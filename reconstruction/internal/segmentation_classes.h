@@ -13,6 +13,7 @@ namespace twin::segmentation {
 // Thresholds after deriving the defaults (segmentation_params.h).
 struct DerivedThresholds {
   double bridge_radius = 0.03;
+  double static_gap_max = 0.30;  // static pieces facing each other across an occlusion gap
   std::int64_t noise_min_points = 5;
   double touch_distance = 0.02;
   double deflection_threshold = 0.15;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "reconstruction/internal/segmentation_steps.h"
+#include "reconstruction/internal/piece_ends.h"
 #include "reconstruction/neighbour_search.h"
 
 namespace twin::segmentation {
@@ -193,8 +194,6 @@ std::vector<std::int32_t> bridgeComponents(const PointCloud& cloud, const std::v
     const std::int32_t c = component[candidates[k]];
     if (c >= 0 && join[std::size_t(c)]) queries.push_back(std::uint32_t(k));
   }
-  std::vector<std::uint8_t> member(cloud.size(), 0);
-  for (std::size_t i = 0; i < cloud.size(); ++i) member[i] = component[i] >= 0;
   DisjointSets comp_sets(components);
   std::size_t unions = 0;
   if (!queries.empty() && !points.empty()) {
@@ -227,6 +226,41 @@ std::vector<std::int32_t> bridgeComponents(const PointCloud& cloud, const std::v
     }
   }
   if (merged) *merged = unions;
+  return renumberUnited(cloud, component, components, comp_sets, count);
+}
+
+std::vector<std::int32_t> joinAcrossGaps(const PointCloud& cloud, const std::vector<std::int32_t>& component,
+                                         std::size_t components, const std::vector<std::uint8_t>& join,
+                                         const std::vector<std::uint8_t>& target, double window, double max_gap,
+                                         std::size_t* count, std::size_t* merged) {
+  std::vector<std::vector<std::size_t>> members(components);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::int32_t c = component[i];
+    if (c >= 0 && (join[std::size_t(c)] || target[std::size_t(c)])) members[std::size_t(c)].push_back(i);
+  }
+  std::vector<PieceEnds> ends(components);
+  for (std::size_t c = 0; c < components; ++c) {
+    if (!members[c].empty()) ends[c] = pieceEnds(cloud, members[c], window);
+  }
+  DisjointSets comp_sets(components);
+  std::size_t unions = 0;
+  for (std::size_t a = 0; a < components; ++a) {
+    if (!join[a] || !ends[a].elongated) continue;
+    for (std::size_t b = 0; b < components; ++b) {
+      if (b == a || !(target[b] || join[b]) || !ends[b].elongated) continue;
+      if (!piecesContinue(ends[a], ends[b], max_gap)) continue;
+      if (comp_sets.find(std::uint32_t(a)) != comp_sets.find(std::uint32_t(b))) ++unions;
+      comp_sets.unite(std::uint32_t(a), std::uint32_t(b));
+    }
+  }
+  if (merged) *merged = unions;
+  return renumberUnited(cloud, component, components, comp_sets, count);
+}
+
+std::vector<std::int32_t> renumberUnited(const PointCloud& cloud, const std::vector<std::int32_t>& component,
+                                         std::size_t components, DisjointSets& comp_sets, std::size_t* count) {
+  std::vector<std::uint8_t> member(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) member[i] = component[i] >= 0;
   // Renumber through a point-level union of each component with its representative.
   DisjointSets sets(cloud.size());
   std::vector<std::int32_t> first_point(components, -1);

@@ -92,6 +92,18 @@ std::vector<std::int32_t> bridgeComponents(const PointCloud& cloud, const std::v
                                            const std::vector<ClampCuttingPlanes>& clamps, std::size_t* count,
                                            std::size_t* merged);
 
+// Floating components (join[c] != 0) that continue another candidate (target[c] or join[c])
+// across an occlusion gap of at most max_gap (piece_ends.h, ends averaged over `window`) join it:
+// the run of a pack hidden in the middle whose far part touches no link. Numbering as above.
+std::vector<std::int32_t> joinAcrossGaps(const PointCloud& cloud, const std::vector<std::int32_t>& component,
+                                         std::size_t components, const std::vector<std::uint8_t>& join,
+                                         const std::vector<std::uint8_t>& target, double window, double max_gap,
+                                         std::size_t* count, std::size_t* merged);
+
+// Components united in comp_sets, renumbered by their smallest point index.
+std::vector<std::int32_t> renumberUnited(const PointCloud& cloud, const std::vector<std::int32_t>& component,
+                                         std::size_t components, DisjointSets& comp_sets, std::size_t* count);
+
 // The clamp whose body holds point p (grown by `tolerance` across the harness axis and by
 // `axial_tolerance` along it, where the harness leaves the clamp), or -1.
 int clampHolding(const std::vector<ClampCuttingPlanes>& clamps, const std::vector<Eigen::AlignedBox3d>& boxes,

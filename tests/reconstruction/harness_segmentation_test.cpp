@@ -8,6 +8,9 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -262,6 +265,108 @@ TEST_F(SmallCell, WithoutClampsAHangingHarnessHasUnknownEnds) {
     EXPECT_TRUE(s.clamps.empty());
   }
   EXPECT_TRUE(r.clamp_planes.empty());
+}
+
+// A static pack on the upper arm with a box between it and the only station: the box's shadow
+// cuts the pack in two runs (checked on the truth points), and the run beyond it touches no link.
+// The runs face each other across the gap, so they are one static segment on the pack's link; with
+// static_gap_max_m below the gap the far run is lost, which shows that the gap rule joined them.
+TEST(HarnessSegmentation, StaticPackCutByAnOccluderIsJoinedAcrossTheGap) {
+  const fs::path dir = test::scratchDir();
+  auto cellYaml = [](const std::string& environment) {
+    return R"(cell: seg_occluded
+seed: 3
+robots:
+  - name: r1
+    urdf: )" + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() + R"(
+    base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}
+truth:
+  r1:
+    joints_deg: {joint_a1: 0, joint_a2: -10, joint_a3: 15, joint_a4: 0, joint_a5: -30, joint_a6: 0}
+harnesses:
+  - {name: arm, kind: static, robot: r1, link: link_2, radius_m: 0.025, route: [[0, -0.37, 0.3], [-0.03, -0.37, 0.9]]}
+environment:
+  - {name: floor, box: {size: [6, 6, 0.02]}, pose: {xyz: [0, 0, -0.01]}}
+)" + environment + R"(scanner_stations:
+  - {name: s1, pose: {xyz: [1.0, -3.0, 1.3]}, look_at: [0.0, -0.3, 1.1], azimuth_deg: [-25, 25], elevation_deg: [-25, 25], step_deg: 0.1}
+noise: {range_sigma_base_mm: 0.5, range_sigma_per_m_mm: 0.3}
+)";
+  };
+  // Where the pack is: from a first scan without the box.
+  fs::create_directories(dir / "open");
+  std::ofstream(dir / "open/cell.yaml") << cellYaml("");
+  const Cell open = synthesize(dir / "open/cell.yaml", dir / "open");
+  const auto harness = nlohmann::json::parse(test::readFileBytes(dir / "open/synth/truth/harness.json"));
+  std::vector<Eigen::Vector3d> centerline;
+  for (const auto& p : harness.at("harnesses")[0].at("branches")[0].at("centerline")) {
+    centerline.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  }
+  ASSERT_GE(centerline.size(), 3u);
+  const Eigen::Vector3d middle = centerline[centerline.size() / 2];
+  const Eigen::Vector3d station(1.0, -3.0, 1.3);
+  const Eigen::Vector3d box = middle + 0.35 * (station - middle).normalized();
+  char env[256];
+  std::snprintf(env, sizeof env, "  - {name: post, box: {size: [0.06, 0.06, 0.06]}, pose: {xyz: [%.4f, %.4f, %.4f]}}\n",
+                box.x(), box.y(), box.z());
+  fs::create_directories(dir / "hidden");
+  std::ofstream(dir / "hidden/cell.yaml") << cellYaml(env);
+  const Cell c = synthesize(dir / "hidden/cell.yaml", dir / "hidden");
+
+  // The truth pack points along the centerline: two runs with a gap of several centimetres.
+  std::vector<double> s_truth;
+  std::vector<double> arc(1, 0.0);
+  for (std::size_t k = 1; k < centerline.size(); ++k) arc.push_back(arc.back() + (centerline[k] - centerline[k - 1]).norm());
+  for (std::size_t i = 0; i < c.truth.size(); ++i) {
+    if (c.truth.label[i] != 2) continue;
+    const Eigen::Vector3d p = c.truth.positions[i].cast<double>();
+    double best = INFINITY, at = 0.0;
+    for (std::size_t k = 0; k + 1 < centerline.size(); ++k) {
+      const Eigen::Vector3d ab = centerline[k + 1] - centerline[k];
+      const double t = std::clamp((p - centerline[k]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const double d = (p - centerline[k] - t * ab).norm();
+      if (d < best) best = d, at = arc[k] + t * ab.norm();
+    }
+    s_truth.push_back(at);
+  }
+  ASSERT_GT(s_truth.size(), 300u);
+  std::sort(s_truth.begin(), s_truth.end());
+  double gap = 0.0, gap_at = 0.0;
+  for (std::size_t k = 1; k < s_truth.size(); ++k) {
+    if (s_truth[k] - s_truth[k - 1] > gap) gap = s_truth[k] - s_truth[k - 1], gap_at = s_truth[k - 1];
+  }
+  ASSERT_GT(gap, 0.06) << "the box hides no span of the pack";
+  ASSERT_LT(gap, 0.25);
+  ASSERT_GT(gap_at, 0.1);
+  ASSERT_LT(gap_at + gap, arc.back() - 0.1);
+
+  // The share of the pack's points in its largest segment, every segment holding them static on
+  // link_2.
+  auto largestShare = [&](const SegmentationResult& r) {
+    std::map<std::int32_t, std::size_t> in_segment;
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < c.truth.size(); ++i) {
+      if (c.truth.label[i] != 2) continue;
+      ++total;
+      if (r.label[i] == 2 || r.label[i] == 3) ++in_segment[r.instance[i]];
+    }
+    std::size_t best = 0;
+    for (const auto& [id, k] : in_segment) {
+      const HarnessSegment& s = r.segments.at(std::size_t(id));
+      EXPECT_EQ(s.kind, HarnessSegment::Kind::kStatic);
+      EXPECT_EQ(c.models[0].links[std::size_t(s.link)].name, "link_2");
+      best = std::max(best, k);
+    }
+    return double(best) / double(std::max<std::size_t>(total, 1));
+  };
+  const SegmentationResult joined = segmentHarnesses(c.scan, c.robots, {});
+  EXPECT_GE(largestShare(joined), 0.95);
+  EXPECT_GE(score(c.truth, joined.label, PointLabel::kStaticHarness).f1, 0.98);
+  // Without the gap rule the run beyond the box touches no link and is lost to the environment.
+  SegmentationParams p;
+  p.static_gap_max_m = 0.01;
+  const SegmentationResult apart = segmentHarnesses(c.scan, c.robots, {}, p);
+  EXPECT_LT(largestShare(apart), 0.8);
+  (void)open;
 }
 
 TEST(HarnessSegmentation, Kr210AtTrueState) {

@@ -166,6 +166,7 @@ std::string segmentsJson(const CellConfig& cell, const std::vector<RobotModel>& 
                            {"link_distance_m", d.link_distance_m},
                            {"touch_distance_m", d.touch_distance_m},
                            {"bridge_radius_m", d.bridge_radius_m},
+                           {"static_gap_max_m", d.static_gap_max_m},
                            {"noise_min_points", d.noise_min_points},
                            {"deflection_threshold_m", d.deflection_threshold_m},
                            {"clamp_tolerance_m", d.clamp_tolerance_m},
