@@ -135,13 +135,18 @@ void expectBadInput(const TwinRun& r, const std::string& pattern, const fs::path
 }
 
 // A small synthesized cell in the test's own folder (ctest runs every test in its own process, in
-// parallel, so nothing is shared between them), and a variant of its cell file.
+// parallel, so nothing is shared between them), and a variant of its cell file. Without the dress
+// packs: the bad input these tests give is refused before any harness matters, and settling the
+// packs' ropes would be most of the synth's time.
 fs::path smallCell(const fs::path& dir) {
   const fs::path d = dir / "small";
   fs::create_directories(d);
   std::string yaml = test::readFileBytes(writeCell(d, "base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
                                                    "joints_deg: {joint_a1: 0, joint_a2: -30, joint_a3: 30, joint_a4: 0, joint_a5: 20, joint_a6: 0}"));
   for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.16", "step_deg: 0.5");
+  const auto packs = yaml.find("\nharnesses:\n"), after = yaml.find("\nenvironment:\n");
+  EXPECT_TRUE(packs != std::string::npos && after != std::string::npos && packs < after);
+  if (packs != std::string::npos && after != std::string::npos && packs < after) yaml.erase(packs, after - packs);
   std::ofstream(d / "cell.yaml") << yaml;
   const TwinRun r = runTwin("synth " + (d / "cell.yaml").string() + " --out " + (d / "synth").string(), d);
   EXPECT_EQ(r.status, 0) << r.err;
