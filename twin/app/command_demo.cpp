@@ -22,6 +22,7 @@
 
 #include "twin/app/cli.h"
 #include "twin/app/internal/command.h"
+#include "twin/app/internal/demo_summary.h"
 #include "twin/core/error.h"
 
 namespace twin::app {
@@ -67,65 +68,6 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// "r1 at 0.01 deg max joint error, 0.2 mm base; 3 harnesses (2 dynamic), radius +1.2 %"
-std::string twinLine(const Json& twin, const Json& eval) {
-  std::ostringstream line;
-  std::size_t harnesses = 0, dynamic = 0, rebuilt = 0;
-  for (const Json& h : twin.value("harnesses", Json::array())) {
-    ++harnesses;
-    dynamic += h.value("kind", "") == "dynamic" ? 1 : 0;
-    rebuilt += h.value("reconstructed", false) ? 1 : 0;
-  }
-  const Json robots = eval.contains("fit") ? eval["fit"].value("robots", Json::array()) : Json::array();
-  for (const Json& r : robots) {
-    line << r.value("name", "?");
-    if (r.contains("joint_error_deg") && r["joint_error_deg"].contains("max")) {
-      char buf[128];
-      std::snprintf(buf, sizeof buf, " fitted to %.3f deg max joint error and %.1f mm base, ",
-                    r["joint_error_deg"]["max"].get<double>(), r.value("base_translation_error_mm", 0.0));
-      line << buf;
-    } else {
-      line << " fitted, ";
-    }
-  }
-  line << harnesses << " harnesses (" << dynamic << " dynamic), " << rebuilt << " reconstructed";
-  double radius = 0.0, centre = 0.0;
-  std::size_t matched = 0;
-  for (const Json& h : eval.value("harnesses", Json::array())) {
-    if (!h.contains("radius_error_rel") || !h.contains("centerline_error_over_radius")) continue;
-    radius += h["radius_error_rel"].value("mean", 0.0);
-    centre += h["centerline_error_over_radius"].value("mean", 0.0);
-    ++matched;
-  }
-  if (matched > 0) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "; radius error %+.1f %%, centerline %.2f radii (mean over %zu)",
-                  100.0 * radius / double(matched), centre / double(matched), matched);
-    line << buf;
-  }
-  return line.str();
-}
-
-// "weld_fixture: 12.4 s, verdict fail: 1 collision, 2 near misses, min clearance -3.0 mm (rope elbow_loop / fixture_table)"
-std::string checkLine(const Json& report) {
-  std::size_t collisions = 0, near = 0;
-  const Json* worst = nullptr;
-  for (const Json& e : report.value("events", Json::array())) {
-    (e.value("kind", "") == "collision" ? collisions : near) += 1;
-    if (!worst || e.value("min_clearance_m", 0.0) < worst->value("min_clearance_m", 0.0)) worst = &e;
-  }
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "program %s: %.1f s, verdict %s: %zu collisions, %zu near misses, min clearance %.1f mm",
-                report.value("program", "?").c_str(), report.value("duration_s", 0.0),
-                report.value("verdict", "?").c_str(), collisions, near, 1e3 * report.value("min_clearance_m", 0.0));
-  std::string line = buf;
-  if (worst) {
-    auto side = [](const Json& s) { return s.value("kind", "?") + " " + s.value("name", "?"); };
-    line += " (" + side((*worst)["a"]) + " / " + side((*worst)["b"]) + ")";
-  }
-  return line;
-}
-
 int runDemo(const DemoOptions& o, const GlobalOptions& global) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path out(o.out);
@@ -166,9 +108,9 @@ int runDemo(const DemoOptions& o, const GlobalOptions& global) {
   const Json report = readJson(check / "report.json");
 
   std::printf("%s\n", (check / "report.html").string().c_str());
-  std::printf("twin: %s%s\n", twinLine(twin_json, eval).c_str(),
+  std::printf("twin: %s%s\n", demoTwinLine(twin_json, eval).c_str(),
               build_status == 1 ? " (the fit did not converge: see twin/fit.json)" : "");
-  std::printf("check: %s\n", checkLine(report).c_str());
+  std::printf("check: %s\n", demoCheckLine(report).c_str());
   std::printf("time: %.1f s (scan %.1f, build %.1f, check %.1f, eval %.1f)\n", seconds(t0), t_synth, t_build, t_check,
               seconds(t0) - t_synth - t_build - t_check);
   return build_status;
