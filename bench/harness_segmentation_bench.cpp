@@ -71,9 +71,9 @@ int main(int argc, char** argv) {
     std::printf("%s: %zu points, %zu candidates (not link points), best of %d runs\n", cell.name.c_str(), best.points,
                 best.candidate_points, runs);
     std::printf("  nearest link %.3f s | link points %.3f s | clamp points %.3f s | components %.3f s | classes %.3f s "
-                "| total %.3f s\n",
+                "| environment noise %.3f s | total %.3f s\n",
                 best.nearest_link_s, best.link_points_s, best.clamp_points_s, best.components_s, best.classification_s,
-                best.total_s);
+                best.environment_noise_s, best.total_s);
     std::printf("  %.2f M candidate points/s over the whole stage, %.2f M/s after the nearest-link distances\n",
                 double(best.candidate_points) / best.total_s / 1e6, double(best.candidate_points) / after / 1e6);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());

@@ -247,6 +247,23 @@ SegmentationResult segmentHarnesses(const PointCloud& cloud, const std::vector<P
   segmentation::classifySegments(cloud, component, count, nearest, geometry, tree, clamps, result, th, params);
   diag.classification_s = since(t);
 
+  // Mixed pixels beyond the harnesses: a return from between two surfaces at a depth edge lies on
+  // no surface with its grid neighbours. Left in the environment they would be obstacles floating
+  // in the air, in the robot's path (the interference check reads the environment from here).
+  t = Clock::now();
+  if (geometry.grid) {
+    std::vector<std::size_t> environment;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (result.label[i] == std::int32_t(PointLabel::kEnvironment)) environment.push_back(i);
+    }
+    const std::vector<std::uint8_t> outlier =
+        segmentation::surfaceOutliers(cloud, environment, geometry, params.harness_diameter_min_m / 4.0);
+    for (std::size_t k = 0; k < environment.size(); ++k) {
+      if (outlier[k]) result.label[environment[k]] = std::int32_t(PointLabel::kNoise);
+    }
+  }
+  diag.environment_noise_s = since(t);
+
   result.link_distance_m = std::move(nearest.distance);
   result.nearest_link = std::move(nearest.tag);
   for (std::int32_t l : result.label) {

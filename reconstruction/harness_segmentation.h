@@ -13,7 +13,8 @@
 //  3. A component that reaches farther than max_link_distance from every link is environment
 //     (the floor, a fence, a table the robot stands on), as is one that touches no link and no
 //     clamp or is flat (a floor patch beside the base); one smaller than the noise size is noise,
-//     and points that lie on no surface with their grid neighbours (mixed pixels) are noise.
+//     and points that lie on no surface with their grid neighbours (mixed pixels) are noise,
+//     near the robot and, last, everywhere in the environment.
 //  4. Sec. 4.3: harnesses that reach a clamp are tracked out of the clamps (clamp_rope_tracking.h),
 //     which also tells touching or crossing harnesses apart; one held by clamps on two links, or
 //     deflected from its link by more than its own diameter, is dynamic and bounded by the clamps
@@ -99,6 +100,7 @@ struct SegmentationDiagnostics {
   double clamp_points_s = 0.0;
   double components_s = 0.0;
   double classification_s = 0.0;
+  double environment_noise_s = 0.0;  // mixed pixels among the environment points
   double total_s = 0.0;
 };
 

@@ -369,6 +369,51 @@ noise: {range_sigma_base_mm: 0.5, range_sigma_per_m_mm: 0.3}
   (void)open;
 }
 
+// Mixed pixels at the depth edges of the environment (a post and a table in front of a wall, far
+// from the robot) are noise, not environment: left there they are obstacles floating in the air,
+// and the interference check reads the environment from this labelling. The surfaces themselves
+// stay environment.
+TEST(HarnessSegmentation, MixedPixelsOfTheEnvironmentAreNoise) {
+  const fs::path dir = test::scratchDir();
+  fs::create_directories(dir);
+  std::ofstream(dir / "cell.yaml") << R"(cell: seg_mixed_pixels
+seed: 5
+robots:
+  - name: r1
+    urdf: )" + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() + R"(
+    base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}
+truth:
+  r1:
+    joints_deg: {joint_a1: 0, joint_a2: -10, joint_a3: 15, joint_a4: 0, joint_a5: -30, joint_a6: 0}
+environment:
+  - {name: floor, box: {size: [8, 8, 0.02]}, pose: {xyz: [0, 0, -0.01]}}
+  - {name: wall, box: {size: [0.1, 6, 2.5]}, pose: {xyz: [-2.5, 0, 1.25]}}
+  - {name: post, box: {size: [0.2, 0.2, 1.6]}, pose: {xyz: [-1.6, 0.9, 0.8]}}
+  - {name: table, table: {size: [0.8, 0.6], height: 0.8}, pose: {xyz: [-1.5, -0.8, 0]}}
+scanner_stations:
+  - {name: s1, pose: {xyz: [1.5, 0.3, 1.4]}, look_at: [-2.0, 0.0, 0.8], azimuth_deg: [-30, 30], elevation_deg: [-25, 20], step_deg: 0.1}
+noise: {range_sigma_base_mm: 0.5, range_sigma_per_m_mm: 0.3, mixed_pixel_probability: 0.5}
+)";
+  const Cell c = synthesize(dir / "cell.yaml", dir);
+  const SegmentationResult r = segmentHarnesses(c.scan, c.robots, {});
+  // Truth noise beyond the robot's reach (its mixed pixels are the candidates' business).
+  std::size_t far_noise = 0, far_noise_kept = 0, environment = 0, environment_kept = 0;
+  for (std::size_t i = 0; i < c.truth.size(); ++i) {
+    const bool far = c.truth.positions[i].cast<double>().head<2>().norm() > 1.2;
+    if (c.truth.label[i] == std::int32_t(PointLabel::kNoise) && far) {
+      ++far_noise;
+      far_noise_kept += r.label[i] == std::int32_t(PointLabel::kEnvironment);
+    }
+    if (c.truth.label[i] == std::int32_t(PointLabel::kEnvironment)) {
+      ++environment;
+      environment_kept += r.label[i] == std::int32_t(PointLabel::kEnvironment);
+    }
+  }
+  ASSERT_GT(far_noise, 200u) << "the scan has too few mixed pixels to tell";
+  EXPECT_LT(double(far_noise_kept), 0.1 * double(far_noise)) << far_noise_kept << " of " << far_noise;
+  EXPECT_GT(double(environment_kept), 0.99 * double(environment)) << environment_kept << " of " << environment;
+}
+
 TEST(HarnessSegmentation, Kr210AtTrueState) {
   const fs::path dir = test::scratchDir();
   const Cell c = synthesize(test::sourceDir() / "scenarios/kr210/cell.yaml", dir);

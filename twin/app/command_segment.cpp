@@ -86,9 +86,9 @@ int runSegment(const SegmentOptions& o, const GlobalOptions& global) {
   if (!global.quiet) {
     std::fprintf(stderr,
                  "twin segment: %zu points, %zu candidates, %zu components; nearest link %.2f s, link points %.2f s, "
-                 "clamps %.2f s, components %.2f s, classes %.2f s\n",
+                 "clamps %.2f s, components %.2f s, classes %.2f s, environment noise %.2f s\n",
                  d.points, d.candidate_points, d.components, d.nearest_link_s, d.link_points_s, d.clamp_points_s,
-                 d.components_s, d.classification_s);
+                 d.components_s, d.classification_s, d.environment_noise_s);
   }
 
   writePointCloud(folder.staging() / kSegmentationFile, segmentationCloud(scan, result));
