@@ -182,7 +182,9 @@ CollisionScene::CollisionScene(SceneDescription description, const EnvironmentDi
     }
   }
   if (m.env && !m.env->empty()) {
-    for (int a = 0; a < n; ++a) m.pairs.push_back({a, kEnvironmentObject});
+    std::set<int> fixed;
+    for (const auto& name : m.desc.environment_allowed) fixed.insert(findObject(name));
+    for (int a = 0; a < n; ++a) (fixed.count(a) ? m.allowed_pairs : m.pairs).push_back({a, kEnvironmentObject});
   }
   SceneState initial;
   for (const auto& r : m.desc.robots) initial.q.push_back(Eigen::VectorXd::Zero(r.model.dof()));

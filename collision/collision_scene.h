@@ -3,7 +3,8 @@
 // chains of capsules through rope nodes given by the caller (radius per node), other robots, and
 // the scanned environment (a distance field, environment_distance_field.h). An allowed-pairs table
 // leaves out the pairs that touch by design: adjacent links, a harness piece and the links it is
-// fixed or clamped to, clamp and harness, the first/last rope segments and their clamp links.
+// fixed or clamped to, clamp and harness, the first/last rope segments and their clamp links, and
+// the objects fixed to the world against the environment.
 //
 // Distances: mesh-mesh and capsule-mesh through FCL (OBBRSS BVHs, triangle-exact); capsule-capsule
 // and everything against the environment through our own exact point/segment/triangle distances,
@@ -68,6 +69,9 @@ struct SceneDescription {
   std::vector<AttachedMesh> attached;
   std::vector<RopeSpec> ropes;
   std::vector<std::pair<std::string, std::string>> allowed;  // more allowed pairs, by object name
+  // Objects whose contact with the environment is by design: fixed to the world where they were
+  // scanned (a robot's base on its plinth and the floor, robots that do not move in the program).
+  std::vector<std::string> environment_allowed;
 };
 
 // The moving parts at one instant.

@@ -123,6 +123,20 @@ TEST_F(CheckCommand, RopesFromARopesJson) {
     }
   }
   EXPECT_TRUE(rope_on_table);
+  // The allowed pairs: the rope and the links of its clamps c1 (link_2) and c2 (link_3), the base
+  // (fixed to the world) and the environment; the rope is checked against the other links.
+  auto allowed = [&](const std::string& a, const std::string& b) {
+    for (const auto& p : j["allowed_pairs"]) {
+      if ((p[0] == a && p[1] == b) || (p[0] == b && p[1] == a)) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(allowed("harness_3", "link_2"));
+  EXPECT_TRUE(allowed("harness_3", "link_3"));
+  EXPECT_FALSE(allowed("harness_3", "link_4"));
+  EXPECT_FALSE(allowed("harness_3", "environment"));
+  EXPECT_TRUE(allowed("base_link", "environment"));
+  for (const char* moving : {"link_1", "link_2", "link_6", "tool"}) EXPECT_FALSE(allowed(moving, "environment")) << moving;
 }
 
 TEST_F(CheckCommand, BadInputExitsTwoWithOneLine) {

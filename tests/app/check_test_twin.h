@@ -64,6 +64,9 @@ inline std::filesystem::path writeCheckTwin(const std::filesystem::path& dir) {
   const double deg[] = {20, -25, 20, 35, -40, 60};
   for (int i = 0; i < 6; ++i) r.joints.push_back({"joint_a" + std::to_string(i + 1), deg[i] * M_PI / 180.0, true});
   t.robots.push_back(r);
+  // Clamps of the ropes that tests read from a ropes.json (their links are allowed to the rope).
+  t.clamps.push_back({"c1", "r1", "link_2", "ring_clamp_50", Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()});
+  t.clamps.push_back({"c2", "r1", "link_3", "ring_clamp_50", Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()});
   t.environment.points = "environment.ply";
   t.environment.count = env.positions.size();
   t.programs.push_back({"weld_fixture", "r1", sourceDir() / "scenarios/demo/programs/weld_fixture.yaml"});

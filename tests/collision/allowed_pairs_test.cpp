@@ -85,5 +85,24 @@ TEST(AllowedPairs, AdjacentHarnessAndRopeEnds) {
   EXPECT_LE(scene.clearance(rope_arm, DistanceMethod::kExact, INFINITY).clearance, 0.0);
 }
 
+// Objects fixed to the world where they were scanned (a base on its plinth) are left out against
+// the environment and listed as allowed; everything else is still checked against it.
+TEST(AllowedPairs, FixedToTheWorldAgainstTheEnvironment) {
+  SceneDescription desc;
+  desc.robots.push_back({"r1", test::swingArm(1.0, 0.1, true), Eigen::Isometry3d::Identity(), ""});
+  desc.environment_allowed = {"base", "no_such_object"};
+  std::vector<Eigen::Vector3f> env{{0, 0, 0}, {5, 5, 5}};
+  const EnvironmentDistanceField field(env);
+  const CollisionScene scene(desc, &field);
+  EXPECT_FALSE(checked(scene, "base", "environment"));
+  EXPECT_TRUE(checked(scene, "arm", "environment"));
+  EXPECT_TRUE(checked(scene, "tip", "environment"));
+  const int base = scene.findObject("base");
+  EXPECT_TRUE(std::any_of(scene.allowedPairs().begin(), scene.allowedPairs().end(), [&](const ObjectPair& p) {
+    return p.a == base && p.b == kEnvironmentObject;
+  }));
+  EXPECT_EQ(scene.ref(kEnvironmentObject).name, "environment");
+}
+
 }  // namespace
 }  // namespace twin

@@ -95,22 +95,32 @@ CheckRun runCheck(const CheckOptions& options) {
     for (const std::string& l : h.parent_links) desc.allowed.emplace_back(name, prefixOf(h.robot) + l);
     if (!h.frame.link.empty()) desc.allowed.emplace_back(name, prefixOf(h.robot) + h.frame.link);
   }
+  // Fixed to the world where they were scanned: the program's robot's links with no moving joint
+  // between them and the world (its base on the plinth and the floor), and the other robots, which
+  // stand still. Their contact with the environment is how the cell stands, not what the program does.
+  auto fixedToWorld = [](const RobotModel& model, const Link& link) {
+    for (int j = link.parent_joint; j >= 0; j = model.links[std::size_t(model.joints[std::size_t(j)].parent_link)].parent_joint) {
+      if (model.joints[std::size_t(j)].moves()) return false;
+    }
+    return true;
+  };
+  for (std::size_t r = 0; r < desc.robots.size(); ++r) {
+    for (const Link& link : desc.robots[r].model.links) {
+      if (int(r) != in.motion.robot || fixedToWorld(desc.robots[r].model, link)) {
+        desc.environment_allowed.push_back(desc.robots[r].name_prefix + link.name);
+      }
+    }
+  }
   const std::string motion_prefix = desc.robots[std::size_t(in.motion.robot)].name_prefix;
   for (const CheckRope& rope : in.ropes.ropes) {
     RopeSpec spec;
     spec.name = rope.name;
     spec.radius_m = rope.radius_m;
-    if (!rope.clamp_links.empty() && !rope.clamp_links.front().empty()) spec.first_allowed.push_back(motion_prefix + rope.clamp_links.front());
-    if (rope.clamp_links.size() > 1 && !rope.clamp_links.back().empty()) spec.last_allowed.push_back(motion_prefix + rope.clamp_links.back());
-    // End segments covering rope_clamp_free_m of arc length at the first state.
-    double arc = 0.0;
-    int segments = 0;
-    const auto& first = rope.positions.front();
-    while (segments + 1 < int(first.size()) && arc < options.rope_clamp_free_m) {
-      arc += (first[std::size_t(segments) + 1] - first[std::size_t(segments)]).norm();
-      ++segments;
+    // A harness lies on the links it is clamped to by design (the table of allowed pairs); against
+    // any other link it is checked.
+    for (const std::string& link : rope.clamp_links) {
+      if (!link.empty()) desc.allowed.emplace_back(rope.name, motion_prefix + link);
     }
-    spec.end_segments = std::max(1, segments);
     desc.ropes.push_back(std::move(spec));
   }
 

@@ -25,7 +25,6 @@ struct CheckOptions {
   double tolerance_m = 0.005;
   double voxel_m = 0.015;
   double exact_band_m = 0.02;
-  double rope_clamp_free_m = 0.05;  // rope arc length at each end allowed to touch its clamp link
   bool quiet = false;
 };
 
