@@ -222,10 +222,21 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     if (lower > exact_below) return notMeasured(estimate, lower);
     // The field is only good to a voxel diagonal: the k-d tree tightens the bound to the sample
     // offsets, looking only at the samples the field cannot rule out.
+    // Samples in order of their field bound, so that once one is near, the others the field puts
+    // farther than it (no nearer point, no tighter bound) are never searched. Their nearest_d stays
+    // infinite, and rightly so below: their balls of radius upper + o_i hold no point.
     nearest_d.assign(x.size(), kInf);
-    double tight = kInf;
+    std::vector<std::uint32_t> order;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      if (field_value[i] - err - offset[i] > exact_below) continue;
+      if (field_value[i] - err - offset[i] <= exact_below) order.push_back(std::uint32_t(i));
+    }
+    std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
+      const double bl = field_value[l] - offset[l], br = field_value[r] - offset[r];
+      return bl != br ? bl < br : l < r;
+    });
+    double tight = kInf;
+    for (const std::uint32_t i : order) {
+      if (field_value[i] - err - offset[i] > std::min(exact_below, upper)) break;
       const EnvironmentPoint n = field.nearest(x[i], exact_below + offset[i]);
       if (!n.found) continue;
       nearest_d[i] = n.distance;
@@ -284,20 +295,30 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   if (!rope && best.clearance <= geometry[std::size_t(object)].sample_gap) {
     const RigidGeometry& g = geometry[std::size_t(object)];
     const Eigen::Isometry3d T_inv = T_world[std::size_t(object)].inverse();
-    double depth = 0.0;
+    // The winding number costs a pass over every triangle, so it is asked of the candidates from
+    // the farthest from the surface inward, and the first one inside is the deepest.
+    struct Near {
+      double distance;
+      std::uint32_t index;
+      Eigen::Vector3d local, on_mesh;
+    };
+    std::vector<Near> near;
     for (const auto& [lb, index] : candidates) {
       if (lb > g.sample_gap) break;
-      const Eigen::Vector3d p = field.points()[index].cast<double>();
-      const Eigen::Vector3d local = T_inv * p;
+      const Eigen::Vector3d local = T_inv * field.points()[index].cast<double>();
       const MeshPointHit hit = g.points.closest(local, 2.0 * g.sample_gap + 1e-9);
-      if (hit.triangle < 0 || hit.distance <= depth) continue;
-      if (g.points.windingNumber(local) > 0.5) {
-        depth = hit.distance;
-        best.witness_a = T_world[std::size_t(object)] * hit.point;
-        best.witness_b = p;
-      }
+      if (hit.triangle >= 0 && hit.distance > 0.0) near.push_back({hit.distance, index, local, hit.point});
     }
-    if (depth > 0.0) best.clearance = -depth;
+    std::sort(near.begin(), near.end(), [](const Near& l, const Near& r) {
+      return l.distance != r.distance ? l.distance > r.distance : l.index < r.index;
+    });
+    for (const Near& c : near) {
+      if (g.points.windingNumber(c.local) <= 0.5) continue;
+      best.clearance = -c.distance;
+      best.witness_a = T_world[std::size_t(object)] * c.on_mesh;
+      best.witness_b = field.points()[c.index].cast<double>();
+      break;
+    }
   }
   best.lower_bound = best.clearance;
   return best;
