@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace twin {
 
@@ -24,8 +25,11 @@ std::vector<InterferenceEvent> findInterferenceEvents(const ClearanceTimeline& t
   std::vector<InterferenceEvent> events;
   const std::vector<double>& t = timeline.times_s;
   const std::size_t n = t.size();
-  const double margin = params.safety_margin_m;
+  if (!params.pair_margin_m.empty() && params.pair_margin_m.size() != scene.pairs().size()) {
+    throw std::invalid_argument("findInterferenceEvents: pair_margin_m needs one margin per pair of the scene");
+  }
   for (std::size_t p = 0; p < timeline.clearance.size(); ++p) {
+    const double margin = params.pair_margin_m.empty() ? params.safety_margin_m : params.pair_margin_m[p];
     const std::vector<double>& c = timeline.clearance[p];
     std::size_t k = 0;
     while (k < n) {

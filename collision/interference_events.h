@@ -1,5 +1,5 @@
-// Interference events from a clearance timeline: every maximal run of samples of one pair below the
-// safety margin is an event; it is a collision when its minimum is <= 0, else a near miss. Start and
+// Interference events from a clearance timeline: every maximal run of samples of one pair below its
+// margin (the safety margin, or the pair's own) is an event; it is a collision when its minimum is <= 0, else a near miss. Start and
 // end are where the clearance crosses the margin, linearly interpolated between the samples around
 // the crossing. The time of the minimum is refined between the neighbouring samples by golden-
 // section search on the exact clearance (the sampled minimum is at most a tolerance too high).
@@ -32,6 +32,9 @@ struct InterferenceEvent {
 
 struct InterferenceParams {
   double safety_margin_m = 0.05;
+  // Per pair of the scene (CollisionScene::pairs order), the margin that pair is held to; empty:
+  // safety_margin_m for every pair.
+  std::vector<double> pair_margin_m;
   int refine_iterations = 24;  // golden-section steps (each one exact measurement)
 };
 

@@ -60,6 +60,12 @@ TEST_F(CheckCommand, WritesTheReportWithTheContractKeys) {
     EXPECT_LT(double(e["min_clearance_m"]), 0.05);
     EXPECT_GE(double(e["min_clearance_m"]), double(j["min_clearance_m"]));
   }
+  // Two links of r1 are held to the self margin (0): their events are contacts only. ht_r6's
+  // link_5 and tool pass 25 mm apart at every pose, within the safety margin.
+  EXPECT_EQ(j["self_margin_m"], 0.0);
+  for (const auto& e : j["events"]) {
+    if (e["a"]["kind"] == "link" && e["b"]["kind"] == "link") EXPECT_EQ(e["kind"], "collision") << e.dump();
+  }
   // clearance.csv: a comment, the header, one row per sample.
   const std::string csv = readFileBytes(out / "clearance.csv");
   std::size_t lines = std::count(csv.begin(), csv.end(), '\n');
@@ -83,6 +89,27 @@ TEST_F(CheckCommand, WritesTheReportWithTheContractKeys) {
   j2.erase("timing_s");
   EXPECT_EQ(j1, j2);
   EXPECT_EQ(readFileBytes(out / "clearance.csv"), readFileBytes(out2 / "clearance.csv"));
+}
+
+TEST_F(CheckCommand, SelfMarginHoldsTheRobotsOwnLinks) {
+  const fs::path out = root_ / "out_self", err = root_ / "err_self.txt";
+  ASSERT_EQ(run((root_ / "twin").string() + " --program weld_fixture --tolerance 0.02 --self-margin 0.03 --out " +
+                    out.string(), err), 0) << readFileBytes(err);
+  const auto j = nlohmann::json::parse(readFileBytes(out / "report.json"));
+  EXPECT_EQ(j["self_margin_m"], 0.03);
+  bool wrist = false;
+  for (const auto& e : j["events"]) {
+    const std::string a = e["a"]["name"], b = e["b"]["name"];
+    if ((a == "link_5" && b == "tool") || (a == "tool" && b == "link_5")) {
+      wrist = true;
+      EXPECT_EQ(e["kind"], "near_miss");
+      EXPECT_NEAR(double(e["min_clearance_m"]), 0.025, 0.003);
+    }
+  }
+  EXPECT_TRUE(wrist);
+  EXPECT_EQ(run((root_ / "twin").string() + " --program weld_fixture --self-margin -1 --out " + (root_ / "o").string(), err), 2);
+  EXPECT_NE(readFileBytes(err).find("--self-margin"), std::string::npos) << readFileBytes(err);
+  EXPECT_FALSE(fs::exists(root_ / "o"));
 }
 
 TEST_F(CheckCommand, FailOnInterferenceExitsOne) {

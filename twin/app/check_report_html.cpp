@@ -196,7 +196,9 @@ std::string checkReportHtml(const CheckRun& run) {
        (run.timeline.adaptive ? " (adaptive, finest step " : " (step ") + num(run.timeline.step_s * 1000.0, 2) +
        " ms; no pair moves closer by more than " +
        num(run.timeline.tolerance_m * 1000.0, 1) + " mm between samples)</td></tr><tr><th>safety margin</th><td>" +
-       num(run.safety_margin_m * 1000.0, 1) + " mm</td></tr><tr><th>minimum clearance</th><td>" +
+       num(run.safety_margin_m * 1000.0, 1) + " mm (" +
+       num(std::min(run.options.self_margin_m, run.safety_margin_m) * 1000.0, 1) +
+       " mm between two links of one robot)</td></tr><tr><th>minimum clearance</th><td>" +
        num(run.min_clearance_m * 1000.0, 1) + " mm at " + num(run.time_of_min_s, 3) + " s" +
        (run.pair_of_min >= 0 ? " (" + esc(pairLabel(run, run.pair_of_min)) + ")" : "") +
        "</td></tr><tr><th>events</th><td>" + std::to_string(run.events.size()) + "</td></tr><tr><th>checked pairs</th><td>" +

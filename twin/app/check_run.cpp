@@ -1,5 +1,6 @@
 #include "twin/app/internal/check_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -61,6 +62,10 @@ CheckRun runCheck(const CheckOptions& options) {
   if (!(options.tolerance_m > 0.0 && options.tolerance_m < 1.0)) {
     throw InputError("command line", "--tolerance", "tolerance", "a sampling tolerance in (0, 1) m",
                      std::to_string(options.tolerance_m));
+  }
+  if (!(options.self_margin_m >= 0.0 && options.self_margin_m < 1.0)) {
+    throw InputError("command line", "--self-margin", "self margin", "a margin in [0, 1) m",
+                     std::to_string(options.self_margin_m));
   }
   if (!(options.voxel_m > 0.0 && options.voxel_m < 1.0)) {
     throw InputError("command line", "--voxel", "voxel", "a voxel size in (0, 1) m", std::to_string(options.voxel_m));
@@ -159,6 +164,12 @@ CheckRun runCheck(const CheckOptions& options) {
   };
   InterferenceParams ip;
   ip.safety_margin_m = run.safety_margin_m;
+  for (const ObjectPair& p : run.scene->pairs()) {
+    const bool self = p.b != kEnvironmentObject && run.scene->objects()[std::size_t(p.a)].kind == ObjectKind::kLink &&
+                      run.scene->objects()[std::size_t(p.b)].kind == ObjectKind::kLink &&
+                      run.scene->objects()[std::size_t(p.a)].robot == run.scene->objects()[std::size_t(p.b)].robot;
+    ip.pair_margin_m.push_back(self ? std::min(options.self_margin_m, run.safety_margin_m) : run.safety_margin_m);
+  }
   run.events = findInterferenceEvents(run.timeline, *run.scene, exact_at, ip);
   run.sampling_seconds = seconds(t_sampling);
 

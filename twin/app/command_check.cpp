@@ -53,6 +53,8 @@ CommandSpec checkCommand() {
             sub.add_flag("--no-ropes", *no_ropes, "Do not simulate the dynamic harnesses");
             sub.add_option("--tolerance", o->tolerance_m, "Sampling tolerance (m): the most any pair closes between samples");
             sub.add_option("--voxel", o->voxel_m, "Distance-field voxel (m)");
+            sub.add_option("--self-margin", o->self_margin_m,
+                           "Margin (m) between two links of one robot (default 0: only contact is an event)");
             return [o, no_ropes, &global] {
               o->quiet = global.quiet;
               o->simulate_ropes = !*no_ropes;

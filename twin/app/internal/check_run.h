@@ -25,6 +25,9 @@ struct CheckOptions {
   double tolerance_m = 0.005;
   double voxel_m = 0.015;
   double exact_band_m = 0.02;
+  // Two links of one robot pass within centimetres of each other by design (the wrist): they are
+  // held to this margin, not the safety margin; 0 reports them only on contact.
+  double self_margin_m = 0.0;
   bool quiet = false;
 };
 
