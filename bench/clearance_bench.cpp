@@ -1,8 +1,9 @@
 // Environment clearance of a robot link through our distance field (collision/, exact candidates
 // near the margin) against FCL's octree distance (fcl::OcTree over an octomap of the same points)
 // on the same link poses, side by side in one run: time per query, the speed ratio (goal >= 10x)
-// and the largest difference of the answers (FCL measures to the occupied voxel boxes, so within a
-// voxel). Then the whole check: ht_r6 running scenarios/demo's weld_fixture with two ropes (nodes
+// and the largest difference of the answers where both are exact (ours asked for exact distances
+// below 0.3 m; FCL measures to the occupied voxel boxes, so within a voxel diagonal), and whether
+// the lower bounds the check settles for above margin + band stay below the exact clearance. Then the whole check: ht_r6 running scenarios/demo's weld_fixture with two ropes (nodes
 // carried along link_3 and link_5) against the environment, in program seconds per wall second
 // (goal >= 20x real time).
 //
@@ -118,11 +119,22 @@ int main(int argc, char** argv) {
     }
     qs.push_back(q);
   }
-  std::vector<double> ours(qs.size()), theirs(qs.size());
+  // Ours twice: as the check asks (exact below margin + band, 0.1 m; above it a guaranteed lower
+  // bound from the field, not a distance) and exact below 0.3 m, where the answers are compared.
+  std::vector<double> ours(qs.size()), ours_check(qs.size()), theirs(qs.size());
+  std::vector<bool> check_exact(qs.size());
   t = Clock::now();
   for (std::size_t i = 0; i < qs.size(); ++i) {
     scene.setState({{qs[i]}, {}});
-    ours[i] = scene.clearance(pair, twin::DistanceMethod::kFast, 0.1).clearance;  // exact below margin + band
+    const twin::PairClearance c = scene.clearance(pair, twin::DistanceMethod::kFast, 0.1);
+    ours_check[i] = c.exact ? c.clearance : c.lower_bound;
+    check_exact[i] = c.exact;
+  }
+  const double time_check = since(t) / double(qs.size());
+  t = Clock::now();
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    scene.setState({{qs[i]}, {}});
+    ours[i] = scene.clearance(pair, twin::DistanceMethod::kFast, 0.3).clearance;
   }
   const double time_ours = since(t) / double(qs.size());
   t = Clock::now();
@@ -134,20 +146,33 @@ int main(int argc, char** argv) {
     theirs[i] = res.min_distance;
   }
   const double time_fcl = since(t) / double(qs.size());
-  double max_diff = 0, max_diff_near = 0;
-  int near = 0;
+  // FCL measures to the occupied voxels' boxes, which reach up to a voxel diagonal beyond the
+  // points: the answers may differ by that much.
+  const double diag = std::sqrt(3.0) * fp.voxel_m;
+  double max_diff = 0, max_bound_excess = 0;
+  int compared = 0, beyond_voxel = 0, bounds = 0;
   for (std::size_t i = 0; i < qs.size(); ++i) {
     const double a = std::max(0.0, ours[i]), b = std::max(0.0, theirs[i]);
-    if (a < 0.1 || b < 0.1) {  // both exact-ish there: ours exact, FCL to voxel boxes
-      max_diff_near = std::max(max_diff_near, std::abs(a - b));
-      ++near;
+    if (a < 0.3 && b < 0.3) {
+      max_diff = std::max(max_diff, std::abs(a - b));
+      beyond_voxel += std::abs(a - b) > diag;
+      ++compared;
     }
-    if (a < 0.3 && b < 0.3) max_diff = std::max(max_diff, std::abs(a - b));
+    if (!check_exact[i]) {
+      ++bounds;
+      const double excess = ours_check[i] - std::max(0.0, ours[i] < 0.3 ? ours[i] : b);
+      max_bound_excess = std::max(max_bound_excess, excess);
+    }
   }
-  std::printf("link_3 vs environment, %zu poses: ours %.1f us/query, FCL octree %.1f us/query, ratio %.1fx (goal >= 10x)\n",
+  std::printf("link_3 vs environment, %zu poses: ours exact below 0.3 m %.1f us/query, FCL octree %.1f us/query, "
+              "ratio %.1fx (goal >= 10x)\n",
               qs.size(), time_ours * 1e6, time_fcl * 1e6, time_fcl / time_ours);
-  std::printf("  max |difference| %.4f m below 0.3 m; %.4f m over %d poses below 0.1 m (voxel %.4f m)\n", max_diff,
-              max_diff_near, near, fp.voxel_m);
+  std::printf("  as the check asks (exact below 0.1 m, a lower bound above): %.1f us/query, ratio %.1fx\n",
+              time_check * 1e6, time_fcl / time_check);
+  std::printf("  %d poses below 0.3 m: max |ours - FCL| %.4f m, %d beyond a voxel diagonal (%.4f m)\n", compared,
+              max_diff, beyond_voxel, diag);
+  std::printf("  %d lower bounds: at most %.4f m above the exact clearance (never above is right)\n", bounds,
+              max_bound_excess);
 
   // The whole check with two ropes carried by link_3 and link_5.
   const twin::Program program = twin::loadProgram(src + "/scenarios/demo/programs/weld_fixture.yaml", robot);

@@ -190,16 +190,21 @@ const std::vector<Eigen::Vector3f>& EnvironmentDistanceField::points() const { r
 double EnvironmentDistanceField::approximate(const Eigen::Vector3d& q) const {
   const Impl& m = *impl_;
   if (m.distance.empty()) return std::numeric_limits<double>::infinity();
+  // Points beyond the grid box are not in the grid; each is at least as far as the box's boundary.
+  // Outside the box nothing bounds them, so the answer is the k-d tree's.
   Eigen::Vector3i c;
-  double outside2 = 0.0;
+  double to_boundary = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     const double u = (q[a] - m.origin[a]) / m.voxel;
-    const int i = int(std::floor(u));
-    c[a] = std::clamp(i, 0, m.dims[a] - 1);
-    if (u < 0.0) outside2 += (u * m.voxel) * (u * m.voxel);
-    if (u > double(m.dims[a])) outside2 += ((u - m.dims[a]) * m.voxel) * ((u - m.dims[a]) * m.voxel);
+    if (!(u >= 0.0 && u <= double(m.dims[a]))) {
+      const EnvironmentPoint n = nearest(q);
+      return n.found ? n.distance : std::numeric_limits<double>::infinity();
+    }
+    to_boundary = std::min({to_boundary, u * m.voxel, (double(m.dims[a]) - u) * m.voxel});
+    c[a] = std::min(int(std::floor(u)), m.dims[a] - 1);
   }
-  return double(m.distance[m.at(c.x(), c.y(), c.z())]) + std::sqrt(outside2);
+  if (m.stats.grid_points == m.points.size()) to_boundary = std::numeric_limits<double>::infinity();
+  return std::min(double(m.distance[m.at(c.x(), c.y(), c.z())]), to_boundary);
 }
 
 EnvironmentPoint EnvironmentDistanceField::nearest(const Eigen::Vector3d& q, double max_distance) const {

@@ -66,9 +66,10 @@ class EnvironmentDistanceField {
   const DistanceFieldStats& stats() const;
   const std::vector<Eigen::Vector3f>& points() const;
 
-  // Distance from q to the nearest point through the grid (see the accuracy note above). Outside
-  // the grid: the distance to the grid box plus the value at the nearest grid voxel. Infinity for
-  // an empty environment.
+  // Distance from q to the nearest point through the grid (see the accuracy note above), never
+  // above the distance to the grid box's boundary while points were left out beyond it (they could
+  // be that near). Outside the grid box: the exact distance (k-d tree). Infinity for an empty
+  // environment. So approximate(q) - maxError() is a lower bound of the exact distance anywhere.
   double approximate(const Eigen::Vector3d& q) const;
   // The exact nearest point (k-d tree); found == false for an empty environment or when nothing is
   // nearer than max_distance.

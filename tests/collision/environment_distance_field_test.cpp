@@ -71,6 +71,35 @@ TEST(EnvironmentDistanceField, WithinOneVoxelDiagonalAndExactNearest) {
   EXPECT_GT(near_margin, 40);  // the queries do test the region near the surfaces
 }
 
+// With a region, points beyond region + truncation are left out of the grid; the field minus its
+// error must still never exceed the exact distance: inside the grid box (near those points, and
+// where the nearest grid point is farther than they are) and outside it.
+TEST(EnvironmentDistanceField, LowerBoundHoldsWithPointsLeftOutOfTheGrid) {
+  std::vector<Eigen::Vector3f> points;
+  test::addSheet(points, {0.0, 0.0, 0.0}, {0.4, 0, 0}, {0, 0.4, 0}, 0.01);   // in the region
+  test::addSheet(points, {0.75, 0.0, 0.0}, {0.0, 0.4, 0}, {0, 0, 0.4}, 0.01);  // beyond the padded region
+  const std::vector<Eigen::Vector3f> copy = points;
+  DistanceFieldParams params;
+  params.voxel_m = 0.02;
+  params.truncation_m = 0.2;
+  params.region = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.5, 0.4, 0.3));
+  const EnvironmentDistanceField field(points, params);
+  ASSERT_LT(field.stats().grid_points, copy.size());  // the far sheet is left out
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-0.5, 2.0), uy(-0.3, 0.7), uz(-0.3, 0.7);
+  int inside_near_far_sheet = 0;
+  for (int i = 0; i < 600; ++i) {
+    const Eigen::Vector3d q(ux(rng), uy(rng), uz(rng));
+    double brute = INFINITY;
+    for (const auto& p : copy) brute = std::min(brute, (p.cast<double>() - q).norm());
+    const double a = field.approximate(q);
+    EXPECT_LE(a - field.maxError(), brute + 1e-6) << q.transpose();
+    if (params.region->contains(q) && brute < params.truncation_m) EXPECT_LE(std::abs(a - brute), field.maxError() + 1e-6);
+    if (q.x() > 0.6 && q.x() < 0.7) ++inside_near_far_sheet;  // in the grid box, nearer the far sheet
+  }
+  EXPECT_GT(inside_near_far_sheet, 10);
+}
+
 TEST(EnvironmentDistanceField, EmptyEnvironmentIsFarAway) {
   const EnvironmentDistanceField field({});
   EXPECT_TRUE(field.empty());
