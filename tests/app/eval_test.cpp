@@ -214,6 +214,14 @@ TEST(TwinEval, FullReportHasEveryFigure) {
   const TwinRun run = runTwin(evalArgs(cell) + " --json \"" + (dir / "eval.json").string() + "\"", dir);
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(test::readFileBytes(dir / "eval.json"), run.out);
+  // --json-only: the same file, nothing on stdout (what `twin demo` asks); without --json, refused.
+  const TwinRun quiet = runTwin(evalArgs(cell) + " --json \"" + (dir / "eval2.json").string() + "\" --json-only", dir);
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_TRUE(quiet.out.empty());
+  EXPECT_EQ(test::readFileBytes(dir / "eval2.json"), run.out);
+  const TwinRun refused = runTwin(evalArgs(cell) + " --json-only", dir);
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.err.find("--json-only"), std::string::npos) << refused.err;
   const Json doc = Json::parse(run.out);
   std::vector<std::string> keys;
   for (auto it = doc.begin(); it != doc.end(); ++it) keys.push_back(it.key());

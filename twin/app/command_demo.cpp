@@ -100,7 +100,8 @@ int runDemo(const DemoOptions& o, const GlobalOptions& global) {
   const double t_check = seconds(t0) - t_synth - t_build;
 
   say("scoring the twin against the scanner's truth");
-  if (int s = runStep({"eval", twin.string(), "--truth", (scan / "truth").string(), "--json", (out / "eval.json").string()});
+  if (int s = runStep({"eval", twin.string(), "--truth", (scan / "truth").string(), "--json", (out / "eval.json").string(),
+                       "--json-only"});
       s != 0) {
     return s;
   }

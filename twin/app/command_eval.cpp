@@ -15,6 +15,7 @@ struct EvalOptions {
   std::string out_dir;
   std::string truth_dir;
   std::string json_file;
+  bool json_only = false;  // the report in the --json file only, nothing on stdout
   EvalParams params;
 };
 
@@ -22,6 +23,9 @@ int runEval(const EvalOptions& o) {
   if (!(o.params.harness_match_max_distance_m > 0.0)) {
     throw InputError("command line", "--harness-match-distance", "distance", "> 0 m",
                      std::to_string(o.params.harness_match_max_distance_m));
+  }
+  if (o.json_only && o.json_file.empty()) {
+    throw InputError("command line", "--json-only", "--json", "a --json FILE to write the report to", "none");
   }
   const std::string text = evaluateOutputs(o.out_dir, o.truth_dir, o.params);
   if (!o.json_file.empty()) {
@@ -31,7 +35,7 @@ int runEval(const EvalOptions& o) {
                                         truth / "cables.json"});
     writeFileAtomically(o.json_file, text);
   }
-  std::fwrite(text.data(), 1, text.size(), stdout);
+  if (!o.json_only) std::fwrite(text.data(), 1, text.size(), stdout);
   return 0;
 }
 
@@ -45,6 +49,7 @@ CommandSpec evalCommand() {
                 ->required();
             sub.add_option("--truth", o->truth_dir, "truth/ folder written by twin synth")->required();
             sub.add_option("--json", o->json_file, "Also write the report to this file (atomically)");
+            sub.add_flag("--json-only", o->json_only, "Write the report to the --json file only, not to stdout");
             sub.add_option("--harness-match-distance", o->params.harness_match_max_distance_m,
                            "Largest mean centerline distance (m) at which a found harness is matched to a truth one");
             return [o] { return runEval(*o); };
