@@ -120,7 +120,8 @@ EnvironmentDistanceField::EnvironmentDistanceField(std::vector<Eigen::Vector3f> 
 
   Eigen::AlignedBox3d bounds;
   for (const auto& p : m.points) bounds.extend(p.cast<double>());
-  Eigen::AlignedBox3d region = params.region ? params.region->intersection(bounds.cast<double>()) : bounds;
+  // The whole region, even where it holds no point: a query outside the grid box needs the k-d tree.
+  Eigen::AlignedBox3d region = params.region ? *params.region : bounds;
   if (region.isEmpty()) region = bounds;
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(params.truncation_m);
   const Eigen::AlignedBox3d grid_box(region.min() - pad, region.max() + pad);
@@ -191,7 +192,8 @@ double EnvironmentDistanceField::approximate(const Eigen::Vector3d& q) const {
   const Impl& m = *impl_;
   if (m.distance.empty()) return std::numeric_limits<double>::infinity();
   // Points beyond the grid box are not in the grid; each is at least as far as the box's boundary.
-  // Outside the box nothing bounds them, so the answer is the k-d tree's.
+  // Outside the box nothing bounds them, so the answer is the k-d tree's; inside, it is asked only
+  // where the boundary is nearer than the grid's value.
   Eigen::Vector3i c;
   double to_boundary = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
@@ -203,8 +205,14 @@ double EnvironmentDistanceField::approximate(const Eigen::Vector3d& q) const {
     to_boundary = std::min({to_boundary, u * m.voxel, (double(m.dims[a]) - u) * m.voxel});
     c[a] = std::min(int(std::floor(u)), m.dims[a] - 1);
   }
-  if (m.stats.grid_points == m.points.size()) to_boundary = std::numeric_limits<double>::infinity();
-  return std::min(double(m.distance[m.at(c.x(), c.y(), c.z())]), to_boundary);
+  const double value = m.distance[m.at(c.x(), c.y(), c.z())];
+  if (m.stats.grid_points == m.points.size() || value <= to_boundary) return value;
+  // A left-out point could be nearer than the grid says. Beyond the truncation (in the region)
+  // the boundary itself is the answer the contract asks for; nearer the boundary only the k-d tree
+  // can tell.
+  if (to_boundary >= m.truncation) return to_boundary;
+  const EnvironmentPoint n = nearest(q, value);
+  return n.found ? std::min(value, n.distance) : value;
 }
 
 EnvironmentPoint EnvironmentDistanceField::nearest(const Eigen::Vector3d& q, double max_distance) const {

@@ -30,8 +30,9 @@ struct DistanceFieldParams {
   double truncation_m = 0.5;
   // The voxel grows (never the memory) when region + padding would need more voxels than this.
   std::size_t max_voxels = 24'000'000;
-  // Where queries will be made (the robot's workspace). Points farther than truncation_m outside it
-  // are left out of the grid (the k-d tree keeps every point).
+  // Where queries will be made (the robot's workspace). The grid spans all of it, padded by
+  // truncation_m, even where it holds no point; points farther than truncation_m outside it are
+  // left out of the grid (the k-d tree keeps every point).
   std::optional<Eigen::AlignedBox3d> region;
 };
 
@@ -66,9 +67,9 @@ class EnvironmentDistanceField {
   const DistanceFieldStats& stats() const;
   const std::vector<Eigen::Vector3f>& points() const;
 
-  // Distance from q to the nearest point through the grid (see the accuracy note above), never
-  // above the distance to the grid box's boundary while points were left out beyond it (they could
-  // be that near). Outside the grid box: the exact distance (k-d tree). Infinity for an empty
+  // Distance from q to the nearest point through the grid (see the accuracy note above). Where
+  // points were left out beyond the grid box and the box's boundary is nearer than the grid's
+  // value, and outside the grid box, the k-d tree has the last word (exact). Infinity for an empty
   // environment. So approximate(q) - maxError() is a lower bound of the exact distance anywhere.
   double approximate(const Eigen::Vector3d& q) const;
   // The exact nearest point (k-d tree); found == false for an empty environment or when nothing is
