@@ -257,7 +257,7 @@ SegmentationResult segmentHarnesses(const PointCloud& cloud, const std::vector<P
       if (result.label[i] == std::int32_t(PointLabel::kEnvironment)) environment.push_back(i);
     }
     const std::vector<std::uint8_t> outlier =
-        segmentation::surfaceOutliers(cloud, environment, geometry, params.harness_diameter_min_m / 4.0);
+        segmentation::surfaceOutliers(cloud, environment, geometry, params.harness_diameter_min_m / 4.0, true);
     for (std::size_t k = 0; k < environment.size(); ++k) {
       if (outlier[k]) result.label[environment[k]] = std::int32_t(PointLabel::kNoise);
     }

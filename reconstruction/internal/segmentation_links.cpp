@@ -284,7 +284,8 @@ std::vector<std::uint8_t> linkPoints(const PointCloud& cloud, const NearestLinks
 namespace twin::segmentation {
 
 std::vector<std::uint8_t> surfaceOutliers(const PointCloud& cloud, const std::vector<std::size_t>& points,
-                                          const ScanGeometry& geometry, double extra_tolerance) {
+                                          const ScanGeometry& geometry, double extra_tolerance,
+                                          bool midpoint_shortcut) {
   std::vector<std::uint8_t> out(points.size(), 0);
   if (!geometry.grid) return out;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 512), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -297,6 +298,22 @@ std::vector<std::uint8_t> surfaceOutliers(const PointCloud& cloud, const std::ve
       // degrees); a mixed pixel sits in the depth gap between two surfaces.
       const double reach = 3.0 * geometry.spacingAt(cloud, i) + 3.0 * sigma;
       const Eigen::Vector3d p = cloud.positions[i].cast<double>();
+      if (midpoint_shortcut) {
+        auto at = [&](int dr, int dc, Eigen::Vector3d& q) {
+          const std::int32_t row = cloud.row[i] + dr, col = cloud.col[i] + dc;
+          if (row < 0 || row >= s.rows || col < 0 || col >= s.cols) return false;
+          const std::int32_t j = s.pointAt(row, col);
+          if (j < 0) return false;
+          q = cloud.positions[std::size_t(j)].cast<double>();
+          return (q - p).norm() <= reach;
+        };
+        const double tolerance = 3.0 * sigma + extra_tolerance;
+        Eigen::Vector3d l, r, u, d;
+        if (at(0, -1, l) && at(0, 1, r) && at(-1, 0, u) && at(1, 0, d) && (p - 0.5 * (l + r)).norm() <= tolerance &&
+            (p - 0.5 * (u + d)).norm() <= tolerance) {
+          continue;  // out[k] stays 0
+        }
+      }
       nb.clear();
       for (int dr = -2; dr <= 2; ++dr) {
         const std::int32_t row = cloud.row[i] + dr;

@@ -111,8 +111,13 @@ int clampHolding(const std::vector<ClampCuttingPlanes>& clamps, const std::vecto
 
 // Mixed pixels and other points that lie on no surface with their grid neighbours (a plane
 // through the neighbours within a few spacings misses them by more than `tolerance(i)`), or have
-// fewer than 4 such neighbours in its 5 x 5 cells. Grid clouds only; 1 = outlier.
+// fewer than 4 such neighbours in its 5 x 5 cells. Grid clouds only; 1 = outlier. With
+// `midpoint_shortcut`, a point within the tolerance of the midpoints of its left and right and of
+// its upper and lower neighbours (all within reach) is on a surface without the plane fit: the
+// cheap test for the millions of environment points (it keeps a few more points of tightly
+// curved surfaces than the plane does).
 std::vector<std::uint8_t> surfaceOutliers(const PointCloud& cloud, const std::vector<std::size_t>& points,
-                                          const ScanGeometry& geometry, double extra_tolerance);
+                                          const ScanGeometry& geometry, double extra_tolerance,
+                                          bool midpoint_shortcut = false);
 
 }  // namespace twin::segmentation
