@@ -52,7 +52,7 @@ std::string checkReportJson(const CheckRun& run) {
   j["sampling_step_s"] = run.timeline.step_s;
   j["max_relative_speed_mps"] = run.timeline.max_relative_speed_mps;
   j["safety_margin_m"] = run.safety_margin_m;
-  j["self_margin_m"] = std::min(run.options.self_margin_m, run.safety_margin_m);
+  j["self_margin_m"] = run.self_margin_m;
   j["min_clearance_m"] = number(run.min_clearance_m);
   j["time_of_min_s"] = run.time_of_min_s;
   j["min_pair"] = run.pair_of_min >= 0

@@ -197,7 +197,7 @@ std::string checkReportHtml(const CheckRun& run) {
        " ms; no pair moves closer by more than " +
        num(run.timeline.tolerance_m * 1000.0, 1) + " mm between samples)</td></tr><tr><th>safety margin</th><td>" +
        num(run.safety_margin_m * 1000.0, 1) + " mm (" +
-       num(std::min(run.options.self_margin_m, run.safety_margin_m) * 1000.0, 1) +
+       num(run.self_margin_m * 1000.0, 1) +
        " mm between two links of one robot)</td></tr><tr><th>minimum clearance</th><td>" +
        num(run.min_clearance_m * 1000.0, 1) + " mm at " + num(run.time_of_min_s, 3) + " s" +
        (run.pair_of_min >= 0 ? " (" + esc(pairLabel(run, run.pair_of_min)) + ")" : "") +

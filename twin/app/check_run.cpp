@@ -77,6 +77,7 @@ CheckRun runCheck(const CheckOptions& options) {
   run.inputs_seconds = seconds(start);
   CheckInputs& in = run.inputs;
   run.safety_margin_m = in.twin.safety_margin_m;
+  run.self_margin_m = std::min(options.self_margin_m, run.safety_margin_m);
 
   // The scene: the program's robot by its own link names, the others prefixed.
   SceneDescription desc;
@@ -168,7 +169,7 @@ CheckRun runCheck(const CheckOptions& options) {
     const bool self = p.b != kEnvironmentObject && run.scene->objects()[std::size_t(p.a)].kind == ObjectKind::kLink &&
                       run.scene->objects()[std::size_t(p.b)].kind == ObjectKind::kLink &&
                       run.scene->objects()[std::size_t(p.a)].robot == run.scene->objects()[std::size_t(p.b)].robot;
-    ip.pair_margin_m.push_back(self ? std::min(options.self_margin_m, run.safety_margin_m) : run.safety_margin_m);
+    ip.pair_margin_m.push_back(self ? run.self_margin_m : run.safety_margin_m);
   }
   run.events = findInterferenceEvents(run.timeline, *run.scene, exact_at, ip);
   run.sampling_seconds = seconds(t_sampling);

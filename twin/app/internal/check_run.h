@@ -39,6 +39,7 @@ struct CheckRun {
   ClearanceTimeline timeline;
   std::vector<InterferenceEvent> events;
   double safety_margin_m = 0.05;
+  double self_margin_m = 0.0;  // the margin between two links of one robot (at most the safety margin)
   double min_clearance_m = 0.0;  // infinity when nothing is checked
   double time_of_min_s = 0.0;
   int pair_of_min = -1;
