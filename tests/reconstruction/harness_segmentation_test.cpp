@@ -29,19 +29,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The robots and truth blocks of a cell holding ht_r6 alone: its base pose and its true joints.
+std::string htR6(const std::string& base, const std::string& joints_deg) {
+  return "robots:\n  - name: r1\n    urdf: " + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() +
+         "\n    base: " + base + "\ntruth:\n  r1:\n    joints_deg: " + joints_deg + "\n";
+}
+
 // The demo robot with a static pack on the upper arm and a dynamic loop across the elbow, two
 // coarse stations (the packs of scenarios/demo touch each other, see the README).
 std::string smallCell() {
   return R"(cell: seg_small
 seed: 7
-robots:
-  - name: r1
-    urdf: )" + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() + R"(
-    base: {xyz: [0.05, 0, 0], rpy_deg: [0, 0, 3]}
-truth:
-  r1:
-    joints_deg: {joint_a1: 10, joint_a2: -10, joint_a3: 15, joint_a4: 20, joint_a5: -30, joint_a6: 40}
-clamps:
+)" + htR6("{xyz: [0.05, 0, 0], rpy_deg: [0, 0, 3]}",
+                 "{joint_a1: 10, joint_a2: -10, joint_a3: 15, joint_a4: 20, joint_a5: -30, joint_a6: 40}") + R"(clamps:
   - {name: c1, robot: r1, link: link_2, model: ring_clamp_50, pose: {xyz: [-0.209, -0.23, 0.95], rpy_deg: [0, -90, 0]}}
   - {name: c2, robot: r1, link: link_3, model: ring_clamp_50, pose: {xyz: [0.30, 0.0, 0.285], rpy_deg: [0, 8.9, 0]}}
 harnesses:
@@ -276,14 +276,8 @@ TEST(HarnessSegmentation, StaticPackCutByAnOccluderIsJoinedAcrossTheGap) {
   auto cellYaml = [](const std::string& environment) {
     return R"(cell: seg_occluded
 seed: 3
-robots:
-  - name: r1
-    urdf: )" + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() + R"(
-    base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}
-truth:
-  r1:
-    joints_deg: {joint_a1: 0, joint_a2: -10, joint_a3: 15, joint_a4: 0, joint_a5: -30, joint_a6: 0}
-harnesses:
+)" + htR6("{xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
+                 "{joint_a1: 0, joint_a2: -10, joint_a3: 15, joint_a4: 0, joint_a5: -30, joint_a6: 0}") + R"(harnesses:
   - {name: arm, kind: static, robot: r1, link: link_2, radius_m: 0.025, route: [[0, -0.37, 0.3], [-0.03, -0.37, 0.9]]}
 environment:
   - {name: floor, box: {size: [6, 6, 0.02]}, pose: {xyz: [0, 0, -0.01]}}
@@ -378,14 +372,8 @@ TEST(HarnessSegmentation, MixedPixelsOfTheEnvironmentAreNoise) {
   fs::create_directories(dir);
   std::ofstream(dir / "cell.yaml") << R"(cell: seg_mixed_pixels
 seed: 5
-robots:
-  - name: r1
-    urdf: )" + (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string() + R"(
-    base: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}
-truth:
-  r1:
-    joints_deg: {joint_a1: 0, joint_a2: -10, joint_a3: 15, joint_a4: 0, joint_a5: -30, joint_a6: 0}
-environment:
+)" + htR6("{xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}",
+                 "{joint_a1: 0, joint_a2: -10, joint_a3: 15, joint_a4: 0, joint_a5: -30, joint_a6: 0}") + R"(environment:
   - {name: floor, box: {size: [8, 8, 0.02]}, pose: {xyz: [0, 0, -0.01]}}
   - {name: wall, box: {size: [0.1, 6, 2.5]}, pose: {xyz: [-2.5, 0, 1.25]}}
   - {name: post, box: {size: [0.2, 0.2, 1.6]}, pose: {xyz: [-1.6, 0.9, 0.8]}}
