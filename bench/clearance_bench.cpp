@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
   twin::InterferenceParams ip;
   const auto events = twin::findInterferenceEvents(timeline, check_scene, [&](int p, double time) {
     check_scene.setState(state_at(time));
-    return check_scene.clearance(p, twin::DistanceMethod::kFast, INFINITY);
+    return check_scene.clearance(p, twin::DistanceMethod::kFast, ip.safety_margin_m + sp.exact_band_m);  // as twin check asks
   }, ip);
   const double wall = since(t);
   std::printf("whole check: %.2f s program, %zu adaptive samples (finest step %.2f ms, tolerance %.1f mm), %zu pairs, "

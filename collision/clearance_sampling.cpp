@@ -16,10 +16,12 @@ double seconds(std::chrono::steady_clock::time_point since) {
 }
 
 // Piecewise-constant closing-speed bounds of every pair over [t0, t1]: the breakpoints of the
-// motion's spans cut it into intervals, each with one speed bound per object.
+// motion's spans cut it into intervals, each with one speed bound per pair: v_a + v_b, in the frame
+// of the link both hang from when they are parts of one robot (CollisionScene::commonLink), so two
+// wrist links close only as fast as the wrist joints move them.
 class PairSpeeds {
  public:
-  PairSpeeds(const CollisionScene& scene, const SceneMotion& motion, double t0, double t1) : scene_(scene) {
+  PairSpeeds(const CollisionScene& scene, const SceneMotion& motion, double t0, double t1) {
     edges_.push_back(t0);
     for (const MotionSpan& s : motion.spans) {
       for (double e : {s.t0_s, s.t1_s}) {
@@ -31,6 +33,8 @@ class PairSpeeds {
     edges_.erase(std::unique(edges_.begin(), edges_.end()), edges_.end());
     if (edges_.size() == 1) edges_.push_back(edges_.front());
     const std::size_t objects = scene.objects().size();
+    std::vector<int> common;
+    for (const ObjectPair& p : scene.pairs()) common.push_back(scene.commonLink(p.a, p.b));
     for (std::size_t k = 0; k + 1 < edges_.size(); ++k) {
       const double mid = 0.5 * (edges_[k] + edges_[k + 1]);
       const MotionSpan* span = nullptr;
@@ -39,45 +43,49 @@ class PairSpeeds {
       if (it != motion.spans.begin() && mid <= std::prev(it)->t1_s) span = &*std::prev(it);
       const std::vector<Eigen::VectorXd>& joints =
           span && span->joint_speed_max.size() == motion.joint_speed_max.size() ? span->joint_speed_max : motion.joint_speed_max;
+      auto ropeSpeed = [&](int o) {
+        const int rope = scene.objects()[std::size_t(o)].rope;
+        if (rope >= 0 && span && std::size_t(rope) < span->rope_node_speed_max.size()) return span->rope_node_speed_max[std::size_t(rope)];
+        return motion.rope_node_speed_max;
+      };
       std::vector<double> v(objects, 0.0);
-      for (std::size_t o = 0; o < objects; ++o) {
-        const int rope = scene.objects()[o].rope;
-        double rope_speed = motion.rope_node_speed_max;
-        if (rope >= 0 && span && std::size_t(rope) < span->rope_node_speed_max.size()) rope_speed = span->rope_node_speed_max[std::size_t(rope)];
-        v[o] = scene.pointSpeedBound(int(o), joints, rope_speed);
+      for (std::size_t o = 0; o < objects; ++o) v[o] = scene.pointSpeedBound(int(o), joints, ropeSpeed(int(o)));
+      std::vector<double> rate;
+      for (std::size_t q = 0; q < scene.pairs().size(); ++q) {
+        const ObjectPair& p = scene.pairs()[q];
+        if (p.b == kEnvironmentObject) rate.push_back(v[std::size_t(p.a)]);
+        else if (common[q] < 0) rate.push_back(v[std::size_t(p.a)] + v[std::size_t(p.b)]);
+        else rate.push_back(scene.pointSpeedBound(p.a, joints, 0.0, common[q]) + scene.pointSpeedBound(p.b, joints, 0.0, common[q]));
       }
-      speed_.push_back(std::move(v));
+      rate_.push_back(std::move(rate));
     }
   }
 
-  std::size_t intervals() const { return speed_.size(); }
-  double rate(const ObjectPair& p, std::size_t k) const {
-    return speed_[k][std::size_t(p.a)] + (p.b == kEnvironmentObject ? 0.0 : speed_[k][std::size_t(p.b)]);
-  }
-  double maxRate(const ObjectPair& p) const {
+  double rate(std::size_t pair, std::size_t k) const { return rate_[k][pair]; }
+  double maxRate(std::size_t pair) const {
     double m = 0.0;
-    for (std::size_t k = 0; k < speed_.size(); ++k) m = std::max(m, rate(p, k));
+    for (std::size_t k = 0; k < rate_.size(); ++k) m = std::max(m, rate(pair, k));
     return m;
   }
   std::size_t intervalOf(double t) const {
     const auto it = std::upper_bound(edges_.begin(), edges_.end(), t);
     const std::size_t k = it == edges_.begin() ? 0 : std::size_t(it - edges_.begin()) - 1;
-    return std::min(k, speed_.size() - 1);
+    return std::min(k, rate_.size() - 1);
   }
   // How far the pair can close over [ta, tb].
-  double closing(const ObjectPair& p, double ta, double tb) const {
+  double closing(std::size_t pair, double ta, double tb) const {
     double sum = 0.0;
-    for (std::size_t k = intervalOf(ta); k < speed_.size() && edges_[k] < tb; ++k) {
+    for (std::size_t k = intervalOf(ta); k < rate_.size() && edges_[k] < tb; ++k) {
       const double lo = std::max(ta, edges_[k]), hi = std::min(tb, edges_[k + 1]);
-      if (hi > lo) sum += rate(p, k) * (hi - lo);
+      if (hi > lo) sum += rate(pair, k) * (hi - lo);
     }
     return sum;
   }
   // The largest s with closing(t, t + s) <= budget; infinity when it never closes that much.
-  double advance(const ObjectPair& p, double t, double budget) const {
+  double advance(std::size_t pair, double t, double budget) const {
     double left = budget, at = t;
-    for (std::size_t k = intervalOf(t); k < speed_.size(); ++k) {
-      const double v = rate(p, k), end = edges_[k + 1];
+    for (std::size_t k = intervalOf(t); k < rate_.size(); ++k) {
+      const double v = rate(pair, k), end = edges_[k + 1];
       if (end <= at) continue;
       if (v * (end - at) >= left) return at + left / v - t;
       left -= v * (end - at);
@@ -87,9 +95,8 @@ class PairSpeeds {
   }
 
  private:
-  const CollisionScene& scene_;
   std::vector<double> edges_;
-  std::vector<std::vector<double>> speed_;  // [interval][object]
+  std::vector<std::vector<double>> rate_;  // [interval][pair]
 };
 
 void record(ClearanceTimeline& out, std::size_t p, const PairClearance& c, double t) {
@@ -99,6 +106,10 @@ void record(ClearanceTimeline& out, std::size_t p, const PairClearance& c, doubl
     out.at_min[p] = c;
     out.time_of_min_s[p] = t;
   }
+}
+
+double pairMargin(const ClearanceSamplingParams& params, std::size_t pair) {
+  return params.pair_margin_m.empty() ? params.safety_margin_m : params.pair_margin_m[pair];
 }
 
 void checkCount(double count, std::size_t max_samples) {
@@ -117,14 +128,13 @@ void sampleExhaustive(CollisionScene& scene, const SceneStateAt& state_at, doubl
   const std::size_t n = std::size_t(count);
   for (std::size_t k = 0; k < n; ++k) out.times_s.push_back(k + 1 == n ? t1 : t0 + double(k) * out.step_s);
   if (n == 1) out.times_s[0] = t0;
-  const double exact_below = params.safety_margin_m + params.exact_band_m;
   for (std::size_t k = 0; k < n; ++k) {
     auto t_state = std::chrono::steady_clock::now();
     scene.setState(state_at(out.times_s[k]));
     out.state_seconds += seconds(t_state);
     const auto t_measure = std::chrono::steady_clock::now();
     for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
-      record(out, p, scene.clearance(int(p), DistanceMethod::kExact, exact_below), out.times_s[k]);
+      record(out, p, scene.clearance(int(p), DistanceMethod::kExact, pairMargin(params, p) + params.exact_band_m), out.times_s[k]);
       ++out.measurements;
     }
     out.measure_seconds += seconds(t_measure);
@@ -135,8 +145,7 @@ void sampleExhaustive(CollisionScene& scene, const SceneStateAt& state_at, doubl
 void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1, const PairSpeeds& speeds,
                     const ClearanceSamplingParams& params, ClearanceTimeline& out) {
   const std::size_t pairs = scene.pairs().size();
-  const double margin = params.safety_margin_m, tol = params.tolerance_m;
-  const double exact_below = margin + params.exact_band_m;
+  const double tol = params.tolerance_m;
   std::vector<double> last_bound(pairs, -kInf), last_value(pairs, kInf), last_time(pairs, t0), last_refresh(pairs, -kInf),
       next_due(pairs, t0);
   std::vector<char> active(pairs, 1), measured(pairs, 0);
@@ -150,9 +159,10 @@ void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double 
     const auto t_measure = std::chrono::steady_clock::now();
     for (std::size_t p = 0; p < pairs; ++p) {
       const ObjectPair& pair = scene.pairs()[p];
+      const double margin = pairMargin(params, p), exact_below = margin + params.exact_band_m;
       // Nothing of the pair moved since its last measurement: the same clearance (a cell's
       // standing parts cost one measurement).
-      const double closed = measured[p] ? speeds.closing(pair, last_time[p], t) : kInf;
+      const double closed = measured[p] ? speeds.closing(p, last_time[p], t) : kInf;
       const bool refresh = t - last_refresh[p] >= params.refresh_s - 1e-12 && closed > 0.0;
       if (closed == 0.0 || (t < next_due[p] - 1e-12 && !refresh)) {
         // Far pairs hold the bound, >= margin until next_due (the budget was L - margin); active
@@ -175,7 +185,7 @@ void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double 
       if (refresh) last_refresh[p] = t;
       const double budget = c.lower_bound - margin;
       active[p] = !(budget >= tol);
-      next_due[p] = t + speeds.advance(pair, t, active[p] ? tol : budget);
+      next_due[p] = t + speeds.advance(p, t, active[p] ? tol : budget);
     }
     out.measure_seconds += seconds(t_measure);
     if (t >= t1) break;
@@ -185,7 +195,7 @@ void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double 
       // A refresh only when the pair moves (a standing pair keeps its value).
       double refresh_due = last_refresh[p] + params.refresh_s;
       if (refresh_due <= t) refresh_due = t + params.refresh_s;  // it stood still since
-      if (refresh_due < next && speeds.closing(scene.pairs()[p], t, refresh_due) > 0.0) next = refresh_due;
+      if (refresh_due < next && speeds.closing(p, t, refresh_due) > 0.0) next = refresh_due;
     }
     // A sample is always strictly later (float steps near t1 land on t1).
     if (!(next > t)) next = std::nextafter(t, kInf);
@@ -203,7 +213,7 @@ double clearanceSamplingStep(const CollisionScene& scene, const SceneMotion& mot
   if (!motion.spans.empty()) t0 = motion.spans.front().t0_s, t1 = std::max(t0, motion.spans.back().t1_s);
   const PairSpeeds speeds(scene, motion, t0 - 1.0, t1 + 1.0);  // with the whole-motion bounds outside the spans
   double fastest = 0.0;
-  for (const ObjectPair& p : scene.pairs()) fastest = std::max(fastest, speeds.maxRate(p));
+  for (std::size_t p = 0; p < scene.pairs().size(); ++p) fastest = std::max(fastest, speeds.maxRate(p));
   if (max_relative_speed) *max_relative_speed = fastest;
   return fastest > 0.0 ? std::min(max_step_s, tolerance / fastest) : max_step_s;
 }
@@ -215,10 +225,13 @@ ClearanceTimeline sampleClearance(CollisionScene& scene, const SceneStateAt& sta
   out.tolerance_m = params.tolerance_m;
   out.exhaustive = params.exhaustive;
   out.adaptive = !params.exhaustive;
+  if (!params.pair_margin_m.empty() && params.pair_margin_m.size() != scene.pairs().size()) {
+    throw std::invalid_argument("sampleClearance: pair_margin_m needs one margin per pair of the scene");
+  }
   t1 = std::max(t0, t1);
   const PairSpeeds speeds(scene, motion, t0, t1);
   double fastest = 0.0;
-  for (const ObjectPair& p : scene.pairs()) fastest = std::max(fastest, speeds.maxRate(p));
+  for (std::size_t p = 0; p < scene.pairs().size(); ++p) fastest = std::max(fastest, speeds.maxRate(p));
   out.max_relative_speed_mps = fastest;
   out.step_s = fastest > 0.0 ? std::min(params.max_step_s, params.tolerance_m / fastest) : params.max_step_s;
   if (params.exhaustive) out.step_s *= params.exhaustive_step_fraction;

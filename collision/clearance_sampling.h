@@ -3,7 +3,8 @@
 // bounds of the span holding t times the reach from each joint, CollisionScene::pointSpeedBound;
 // ropes: the fastest node of that rope in the span), piecewise constant over the motion's spans
 // (per program step, per rope state interval), so a pair (a, b) cannot close faster than
-// v_a(t) + v_b(t) and its clearance at t >= t0 is at least L - integral_{t0}^{t} (v_a + v_b), with
+// v_a(t) + v_b(t) (for two parts of one robot, their speeds in the frame of the link both hang
+// from: only the joints between them count) and its clearance at t >= t0 is at least L - integral_{t0}^{t} (v_a + v_b), with
 // L a lower bound measured at t0.
 //
 // Conservative advancement (the fast path): after a measurement with lower bound L, a pair with
@@ -49,7 +50,10 @@ struct SceneMotion {
 struct ClearanceSamplingParams {
   double tolerance_m = 0.005;
   double safety_margin_m = 0.05;
-  double exact_band_m = 0.02;  // pairs below margin + band are measured exactly
+  // Per pair of the scene (CollisionScene::pairs order), the margin that pair is held to (as
+  // InterferenceParams::pair_margin_m); empty: safety_margin_m for every pair.
+  std::vector<double> pair_margin_m;
+  double exact_band_m = 0.02;  // pairs below their margin + band are measured exactly
   double refresh_s = 0.1;      // far pairs are re-measured at least this often
   double max_step_s = 0.05;
   std::size_t max_samples = 5'000'000;

@@ -242,7 +242,7 @@ void CollisionScene::setState(const SceneState& state) {
 }
 
 double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::VectorXd>& joint_speed,
-                                       double rope_node_speed) const {
+                                       double rope_node_speed, int relative_to_link) const {
   const Impl& m = *impl_;
   const SceneObject& obj = m.objects.at(std::size_t(object));
   if (obj.rope >= 0) return rope_node_speed;
@@ -250,8 +250,10 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
   const Eigen::VectorXd& speed = joint_speed.at(std::size_t(obj.robot));
   double reach = m.extent[std::size_t(object)];  // from the current joint's origin
   double total = 0.0;
-  int joint = model.links[std::size_t(obj.link)].parent_joint;
-  while (joint >= 0) {
+  int link = obj.link;
+  while (link != relative_to_link) {
+    const int joint = model.links[std::size_t(link)].parent_joint;
+    if (joint < 0) break;
     const Joint& j = model.joints[std::size_t(joint)];
     if (j.moves()) {
       double s = 0.0;
@@ -261,9 +263,28 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
     }
     reach += j.T_parent_joint.translation().norm();
     if (j.type == JointType::kPrismatic) reach += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));
-    joint = model.links[std::size_t(j.parent_link)].parent_joint;
+    link = j.parent_link;
   }
   return total;
+}
+
+int CollisionScene::commonLink(int a, int b) const {
+  const Impl& m = *impl_;
+  if (a < 0 || b < 0) return -1;
+  const SceneObject& oa = m.objects.at(std::size_t(a));
+  const SceneObject& ob = m.objects.at(std::size_t(b));
+  if (oa.rope >= 0 || ob.rope >= 0 || oa.robot < 0 || oa.robot != ob.robot) return -1;
+  const RobotModel& model = m.desc.robots[std::size_t(oa.robot)].model;
+  auto parentLink = [&](int link) {
+    const int joint = model.links[std::size_t(link)].parent_joint;
+    return joint < 0 ? -1 : model.joints[std::size_t(joint)].parent_link;
+  };
+  std::vector<int> above_a;
+  for (int l = oa.link; l >= 0; l = parentLink(l)) above_a.push_back(l);
+  for (int l = ob.link; l >= 0; l = parentLink(l)) {
+    if (std::find(above_a.begin(), above_a.end(), l) != above_a.end()) return l;
+  }
+  return -1;
 }
 
 Mesh CollisionScene::posedMesh(int object) const {

@@ -143,8 +143,14 @@ class CollisionScene {
 
   // Upper bound on the speed of any point of `object` when every actuated joint of robot r moves
   // at most joint_speed[r][i] (rad/s or m/s) and every rope node at most rope_node_speed (m/s).
-  double pointSpeedBound(int object, const std::vector<Eigen::VectorXd>& joint_speed,
-                         double rope_node_speed) const;
+  // With relative_to_link >= 0 (a link of the object's robot on its chain to the root), the speed
+  // in that link's frame: only the joints between the two count.
+  double pointSpeedBound(int object, const std::vector<Eigen::VectorXd>& joint_speed, double rope_node_speed,
+                         int relative_to_link = -1) const;
+  // The nearest link both objects hang from (the robot's link index), when both move with links of
+  // one robot; -1 otherwise (ropes, the environment, two robots). Their distance depends only on
+  // the joints below it, so the pair closes no faster than the sum of their speeds in its frame.
+  int commonLink(int a, int b) const;
 
   // The object's collision mesh in the world frame at the current state (empty for ropes).
   Mesh posedMesh(int object) const;

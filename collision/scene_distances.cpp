@@ -237,7 +237,8 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     double tight = kInf;
     for (const std::uint32_t i : order) {
       if (field_value[i] - err - offset[i] > std::min(exact_below, upper)) break;
-      const EnvironmentPoint n = field.nearest(x[i], exact_below + offset[i]);
+      // Nothing within min(exact_below, U) + o_i: the sample's ball below holds no point either.
+      const EnvironmentPoint n = field.nearest(x[i], std::min(exact_below, upper) + offset[i]);
       if (!n.found) continue;
       nearest_d[i] = n.distance;
       upper = std::min(upper, n.distance - radius_of[i]);

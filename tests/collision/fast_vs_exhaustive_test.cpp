@@ -122,7 +122,9 @@ TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
       seen = seen || (f.pair == r.pair && f.start_s <= r.end_s + 1e-9 && f.end_s >= r.start_s - 1e-9);
     }
     // Only a dip that stays within the tolerance of the margin may be seen by one method alone.
-    if (!seen) EXPECT_GT(f.min_clearance_m, margin - tolerance) << f.a.name << " - " << f.b.name;
+    if (!seen) {
+      EXPECT_GT(f.min_clearance_m, margin - tolerance) << f.a.name << " - " << f.b.name;
+    }
   }
 }
 

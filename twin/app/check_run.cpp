@@ -146,9 +146,18 @@ CheckRun runCheck(const CheckOptions& options) {
   }
   motion.rope_node_speed_max = in.ropes.node_speed_max;
   motion.spans = checkMotionSpans(in);
+  // A robot's own links are held to the self margin, everything else to the safety margin.
+  std::vector<double> pair_margin;
+  for (const ObjectPair& p : run.scene->pairs()) {
+    const bool self = p.b != kEnvironmentObject && run.scene->objects()[std::size_t(p.a)].kind == ObjectKind::kLink &&
+                      run.scene->objects()[std::size_t(p.b)].kind == ObjectKind::kLink &&
+                      run.scene->objects()[std::size_t(p.a)].robot == run.scene->objects()[std::size_t(p.b)].robot;
+    pair_margin.push_back(self ? run.self_margin_m : run.safety_margin_m);
+  }
   ClearanceSamplingParams sp;
   sp.tolerance_m = options.tolerance_m;
   sp.safety_margin_m = run.safety_margin_m;
+  sp.pair_margin_m = pair_margin;
   sp.exact_band_m = options.exact_band_m;
   sp.exhaustive = options.exhaustive;
   const auto t_sampling = std::chrono::steady_clock::now();
@@ -159,18 +168,14 @@ CheckRun runCheck(const CheckOptions& options) {
     throw InputError(in.motion.source, "program", "duration", "a program the check can sample", e.what());
   }
   const DistanceMethod method = options.exhaustive ? DistanceMethod::kExact : DistanceMethod::kFast;
+  // The refinement looks for a minimum below the pair's margin: above margin + band a bound will do.
   const ExactClearanceAt exact_at = [&](int pair, double t) {
     run.scene->setState(run.stateAt(t));
-    return run.scene->clearance(pair, method, std::numeric_limits<double>::infinity());
+    return run.scene->clearance(pair, method, pair_margin[std::size_t(pair)] + options.exact_band_m);
   };
   InterferenceParams ip;
   ip.safety_margin_m = run.safety_margin_m;
-  for (const ObjectPair& p : run.scene->pairs()) {
-    const bool self = p.b != kEnvironmentObject && run.scene->objects()[std::size_t(p.a)].kind == ObjectKind::kLink &&
-                      run.scene->objects()[std::size_t(p.b)].kind == ObjectKind::kLink &&
-                      run.scene->objects()[std::size_t(p.a)].robot == run.scene->objects()[std::size_t(p.b)].robot;
-    ip.pair_margin_m.push_back(self ? run.self_margin_m : run.safety_margin_m);
-  }
+  ip.pair_margin_m = pair_margin;
   run.events = findInterferenceEvents(run.timeline, *run.scene, exact_at, ip);
   run.sampling_seconds = seconds(t_sampling);
 
