@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "twin/core/kinematics.h"
+
 namespace twin {
 namespace {
 
@@ -21,7 +23,9 @@ double seconds(std::chrono::steady_clock::time_point since) {
 // wrist links close only as fast as the wrist joints move them.
 class PairSpeeds {
  public:
-  PairSpeeds(const CollisionScene& scene, const SceneMotion& motion, double t0, double t1) {
+  // With state_at, the bounds of each interval start from the configuration at its start
+  // (CollisionScene::pointSpeedBound with a SpanStart); without, they hold for any configuration.
+  PairSpeeds(const CollisionScene& scene, const SceneMotion& motion, double t0, double t1, const SceneStateAt* state_at) {
     edges_.push_back(t0);
     for (const MotionSpan& s : motion.spans) {
       for (double e : {s.t0_s, s.t1_s}) {
@@ -48,14 +52,24 @@ class PairSpeeds {
         if (rope >= 0 && span && std::size_t(rope) < span->rope_node_speed_max.size()) return span->rope_node_speed_max[std::size_t(rope)];
         return motion.rope_node_speed_max;
       };
+      SpanStart start;
+      if (state_at) {
+        const SceneState s = (*state_at)(edges_[k]);
+        const auto& robots = scene.description().robots;
+        for (std::size_t r = 0; r < robots.size() && r < s.q.size(); ++r) {
+          start.T_world_link.push_back(forwardKinematics(robots[r].model, robots[r].T_world_base, s.q[r]));
+        }
+        start.duration_s = edges_[k + 1] - edges_[k];
+      }
+      const SpanStart* from = state_at ? &start : nullptr;
       std::vector<double> v(objects, 0.0);
-      for (std::size_t o = 0; o < objects; ++o) v[o] = scene.pointSpeedBound(int(o), joints, ropeSpeed(int(o)));
+      for (std::size_t o = 0; o < objects; ++o) v[o] = scene.pointSpeedBound(int(o), joints, ropeSpeed(int(o)), -1, from);
       std::vector<double> rate;
       for (std::size_t q = 0; q < scene.pairs().size(); ++q) {
         const ObjectPair& p = scene.pairs()[q];
         if (p.b == kEnvironmentObject) rate.push_back(v[std::size_t(p.a)]);
         else if (common[q] < 0) rate.push_back(v[std::size_t(p.a)] + v[std::size_t(p.b)]);
-        else rate.push_back(scene.pointSpeedBound(p.a, joints, 0.0, common[q]) + scene.pointSpeedBound(p.b, joints, 0.0, common[q]));
+        else rate.push_back(scene.pointSpeedBound(p.a, joints, 0.0, common[q], from) + scene.pointSpeedBound(p.b, joints, 0.0, common[q], from));
       }
       rate_.push_back(std::move(rate));
     }
@@ -211,7 +225,7 @@ double clearanceSamplingStep(const CollisionScene& scene, const SceneMotion& mot
   if (!(tolerance > 0.0)) throw std::invalid_argument("sampling tolerance must be > 0");
   double t0 = 0.0, t1 = 1.0;
   if (!motion.spans.empty()) t0 = motion.spans.front().t0_s, t1 = std::max(t0, motion.spans.back().t1_s);
-  const PairSpeeds speeds(scene, motion, t0 - 1.0, t1 + 1.0);  // with the whole-motion bounds outside the spans
+  const PairSpeeds speeds(scene, motion, t0 - 1.0, t1 + 1.0, nullptr);  // with the whole-motion bounds outside the spans
   double fastest = 0.0;
   for (std::size_t p = 0; p < scene.pairs().size(); ++p) fastest = std::max(fastest, speeds.maxRate(p));
   if (max_relative_speed) *max_relative_speed = fastest;
@@ -229,7 +243,7 @@ ClearanceTimeline sampleClearance(CollisionScene& scene, const SceneStateAt& sta
     throw std::invalid_argument("sampleClearance: pair_margin_m needs one margin per pair of the scene");
   }
   t1 = std::max(t0, t1);
-  const PairSpeeds speeds(scene, motion, t0, t1);
+  const PairSpeeds speeds(scene, motion, t0, t1, &state_at);
   double fastest = 0.0;
   for (std::size_t p = 0; p < scene.pairs().size(); ++p) fastest = std::max(fastest, speeds.maxRate(p));
   out.max_relative_speed_mps = fastest;

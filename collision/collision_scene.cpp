@@ -242,13 +242,21 @@ void CollisionScene::setState(const SceneState& state) {
 }
 
 double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::VectorXd>& joint_speed,
-                                       double rope_node_speed, int relative_to_link) const {
+                                       double rope_node_speed, int relative_to_link, const SpanStart* start) const {
   const Impl& m = *impl_;
   const SceneObject& obj = m.objects.at(std::size_t(object));
   if (obj.rope >= 0) return rope_node_speed;
   const RobotModel& model = m.desc.robots[std::size_t(obj.robot)].model;
   const Eigen::VectorXd& speed = joint_speed.at(std::size_t(obj.robot));
-  double reach = m.extent[std::size_t(object)];  // from the current joint's origin
+  const std::vector<Eigen::Isometry3d>* T_world_link = nullptr;
+  if (start && std::size_t(obj.robot) < start->T_world_link.size() &&
+      start->T_world_link[std::size_t(obj.robot)].size() == model.links.size()) {
+    T_world_link = &start->T_world_link[std::size_t(obj.robot)];
+  }
+  const RigidGeometry& g = m.geometry[std::size_t(object)];
+  const Eigen::Vector3d centre = T_world_link ? Eigen::Vector3d((*T_world_link)[std::size_t(obj.link)] * g.centre)
+                                              : Eigen::Vector3d::Zero();
+  double reach = m.extent[std::size_t(object)];  // from the current joint's origin, any configuration
   double total = 0.0;
   int link = obj.link;
   while (link != relative_to_link) {
@@ -259,7 +267,17 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
       double s = 0.0;
       if (j.actuated()) s = std::abs(speed[j.q_index]);
       else s = std::abs(j.mimic->multiplier) * std::abs(speed[model.joints[std::size_t(j.mimic->joint)].q_index]);
-      total += j.type == JointType::kPrismatic ? s : s * reach;
+      double r = reach;
+      if (T_world_link && j.type != JointType::kPrismatic) {
+        // The joint frame is its child link's frame. The joints below j (all of `total` so far)
+        // move the object at most total * duration relative to it within the span.
+        const Eigen::Isometry3d& T_joint = (*T_world_link)[std::size_t(link)];
+        const Eigen::Vector3d axis = T_joint.linear() * j.axis;
+        const Eigen::Vector3d d = centre - T_joint.translation();
+        const double from_axis = (d - d.dot(axis) * axis).norm() + g.radius;
+        r = std::min(reach, from_axis + total * start->duration_s);
+      }
+      total += j.type == JointType::kPrismatic ? s : s * r;
     }
     reach += j.T_parent_joint.translation().norm();
     if (j.type == JointType::kPrismatic) reach += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));

@@ -115,6 +115,12 @@ struct SceneParams {
   double surface_sample_m = 0.015;  // spacing of the surface samples looked up in the distance field
 };
 
+// Where the robots stand when a span of motion starts (for CollisionScene::pointSpeedBound).
+struct SpanStart {
+  std::vector<std::vector<Eigen::Isometry3d>> T_world_link;  // per robot: forwardKinematics at the start
+  double duration_s = 0.0;
+};
+
 class CollisionScene {
  public:
   // `environment` may be null (no environment pairs); it must outlive the scene.
@@ -142,11 +148,16 @@ class CollisionScene {
   PairClearance clearance(int pair, DistanceMethod method, double exact_below) const;
 
   // Upper bound on the speed of any point of `object` when every actuated joint of robot r moves
-  // at most joint_speed[r][i] (rad/s or m/s) and every rope node at most rope_node_speed (m/s).
+  // at most joint_speed[r][i] (rad/s or m/s) and every rope node at most rope_node_speed (m/s):
+  // the sum over the joints above it of |qdot_j| times the object's reach from joint j's axis.
   // With relative_to_link >= 0 (a link of the object's robot on its chain to the root), the speed
   // in that link's frame: only the joints between the two count.
+  // Without `start`, the reach is the chain's length from joint j (any configuration). With it,
+  // the bound holds over a span of start->duration_s from the configuration start->q: the reach
+  // is the object's bounding sphere's distance from the axis at the start, grown by how far the
+  // joints between them can carry it within the span (never more than the chain's length).
   double pointSpeedBound(int object, const std::vector<Eigen::VectorXd>& joint_speed, double rope_node_speed,
-                         int relative_to_link = -1) const;
+                         int relative_to_link = -1, const SpanStart* start = nullptr) const;
   // The nearest link both objects hang from (the robot's link index), when both move with links of
   // one robot; -1 otherwise (ropes, the environment, two robots). Their distance depends only on
   // the joints below it, so the pair closes no faster than the sum of their speeds in its frame.

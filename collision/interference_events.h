@@ -35,7 +35,11 @@ struct InterferenceParams {
   // Per pair of the scene (CollisionScene::pairs order), the margin that pair is held to; empty:
   // safety_margin_m for every pair.
   std::vector<double> pair_margin_m;
-  int refine_iterations = 24;  // golden-section steps (each one exact measurement)
+  // Golden-section steps (each one exact measurement). The bracket spans two sample gaps, over
+  // which the pair closes at most twice the tolerance; each step keeps 0.618 of it, so after 12
+  // the minimum's time is within 0.3 % of the bracket and its clearance within ~0.03 mm (5 mm
+  // tolerance) of the true minimum of a smooth dip.
+  int refine_iterations = 12;
 };
 
 // Exact clearance of pair `pair` at time t (poses the scene).

@@ -117,6 +117,60 @@ TEST(PairSpeedBound, BoundsTheRelativeMotionOfEveryVertex) {
   EXPECT_LT(tightest_ratio, 0.5);
 }
 
+TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
+  // The bound from the configuration at a span's start (SpanStart) against finite differences at
+  // the start, middle and end of a straight joint-space move of that duration, in the world and in
+  // the common link's frame; and it is never above the bound for any configuration.
+  const RobotModel robot = htR6();
+  SceneDescription desc;
+  desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
+  const CollisionScene scene(desc, nullptr);
+  const Eigen::VectorXd speed = (Eigen::VectorXd(6) << 1.5, 1.2, 1.8, 2.5, 2.5, 3.0).finished();
+  const std::vector<Eigen::VectorXd> speeds{speed};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dt = 1e-5;
+  double sum_from_start = 0.0, sum_any = 0.0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::VectorXd q(6), qdot(6);
+    for (int i = 0; i < 6; ++i) {
+      const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
+      q[i] = 0.5 * (j.limits.lower + j.limits.upper) + 0.5 * (j.limits.upper - j.limits.lower) * 0.9 * u(rng);
+      qdot[i] = speed[i] * u(rng);
+    }
+    SpanStart start;
+    start.T_world_link.push_back(forwardKinematics(robot, Eigen::Isometry3d::Identity(), q));
+    start.duration_s = trial % 2 ? 0.05 : 0.5;
+    for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
+      const ObjectPair& pair = scene.pairs()[p];
+      const int c = scene.commonLink(pair.a, pair.b);
+      for (const int object : {pair.a, pair.b}) {
+        for (const int frame : {-1, c}) {
+          const double bound = scene.pointSpeedBound(object, speeds, 0.0, frame, &start);
+          const double any = scene.pointSpeedBound(object, speeds, 0.0, frame);
+          EXPECT_LE(bound, any + 1e-12);
+          sum_from_start += bound;
+          sum_any += any;
+          const int link = scene.objects()[std::size_t(object)].link;
+          const Mesh& mesh = robot.links[std::size_t(link)].collision.mesh;
+          for (const double t : {0.0, 0.5 * start.duration_s, start.duration_s - dt}) {
+            const auto T0 = forwardKinematics(robot, Eigen::Isometry3d::Identity(), q + qdot * t);
+            const auto T1 = forwardKinematics(robot, Eigen::Isometry3d::Identity(), q + qdot * (t + dt));
+            const Eigen::Isometry3d rel0 = frame < 0 ? T0[std::size_t(link)] : T0[std::size_t(frame)].inverse() * T0[std::size_t(link)];
+            const Eigen::Isometry3d rel1 = frame < 0 ? T1[std::size_t(link)] : T1[std::size_t(frame)].inverse() * T1[std::size_t(link)];
+            double fastest = 0.0;
+            for (const Eigen::Vector3d& v : mesh.vertices) fastest = std::max(fastest, (rel1 * v - rel0 * v).norm() / dt);
+            EXPECT_LE(fastest, bound * (1 + 1e-3) + 1e-6) << scene.ref(object).name << " frame " << frame << " t " << t;
+          }
+        }
+      }
+    }
+  }
+  // Tighter on the whole than the configuration-free bound (arms are seldom stretched along
+  // every axis at once).
+  EXPECT_LT(sum_from_start, 0.9 * sum_any);
+}
+
 TEST(PairSpeedBound, SamplingHoldsEachPairToItsOwnMargin) {
   // A self pair that stays between 0 and the safety margin the whole motion is active (measured
   // at every sample) when held to the safety margin, idle when held to a self margin of 0; a
@@ -158,7 +212,7 @@ TEST(PairSpeedBound, SamplingHoldsEachPairToItsOwnMargin) {
     // closed by the tolerance: far more often than the refreshes.
     if (held_to_safety.at_min[k].clearance < p.safety_margin_m - p.tolerance_m && exactCount(held_to_safety, k) > 1) {
       ++moving_inside;
-      EXPECT_GT(exactCount(held_to_safety, k), 3 * 12) << name;
+      EXPECT_GT(exactCount(held_to_safety, k), 2 * 12) << name;
     }
   }
   EXPECT_GE(moving_inside, 1);
