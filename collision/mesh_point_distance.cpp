@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
+#include "collision/segment_distance.h"
 #include "twin/core/closest_point.h"
 
 namespace twin {
@@ -127,6 +129,57 @@ MeshPointHit MeshPointDistance::closest(const Eigen::Vector3d& p, double upper_b
   return best;
 }
 
+MeshSegmentHit MeshPointDistance::closestToSegment(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                                   double upper_bound) const {
+  MeshSegmentHit best;
+  best.distance = upper_bound;
+  if (nodes_.empty()) return best;
+  Eigen::AlignedBox3d seg_box(p0);
+  seg_box.extend(p1);
+  const Eigen::Vector3d mid = 0.5 * (p0 + p1);
+  const double half = 0.5 * (p1 - p0).norm();
+  // A lower bound of the segment's distance to a box, squared.
+  auto bound2 = [&](const Eigen::AlignedBox3d& box) {
+    const double via_mid = std::max(0.0, std::sqrt(box.squaredExteriorDistance(mid)) - half);
+    return std::max(box.squaredExteriorDistance(seg_box), via_mid * via_mid);
+  };
+  double best_d = upper_bound;
+  std::int32_t best_slot = -1;
+  std::int32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[std::size_t(stack[--top])];
+    if (bound2(node.box) > best_d * best_d) continue;
+    if (node.count > 0) {
+      for (std::int32_t k = node.first; k < node.first + node.count; ++k) {
+        const SegmentClosest s = segmentTriangleClosest(p0, p1, a_[std::size_t(k)], b_[std::size_t(k)], c_[std::size_t(k)]);
+        if (s.distance > best_d) continue;
+        if (s.distance == best_d && best_slot >= 0 && index_[std::size_t(k)] > index_[std::size_t(best_slot)]) continue;
+        best_d = s.distance;
+        best_slot = k;
+        best.on_segment = s.on_first;
+        best.on_mesh = s.on_second;
+      }
+      continue;
+    }
+    const std::int32_t l = node.first, r = node.first + 1;
+    const double dl = bound2(nodes_[std::size_t(l)].box), dr = bound2(nodes_[std::size_t(r)].box);
+    if (dl <= dr) {
+      stack[top++] = r;
+      stack[top++] = l;
+    } else {
+      stack[top++] = l;
+      stack[top++] = r;
+    }
+  }
+  if (best_slot >= 0) {
+    best.triangle = index_[std::size_t(best_slot)];
+    best.distance = best_d;
+  }
+  return best;
+}
+
 double MeshPointDistance::windingNumber(const Eigen::Vector3d& p) const {
   // Solid angle of each triangle seen from p (Van Oosterom & Strackee 1983), summed over 4 pi.
   double total = 0.0;
@@ -138,6 +191,68 @@ double MeshPointDistance::windingNumber(const Eigen::Vector3d& p) const {
     total += 2.0 * std::atan2(det, den);
   }
   return total / (4.0 * M_PI);
+}
+
+int MeshPointDistance::rayCrossings(const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
+  if (nodes_.empty()) return 0;
+  const Eigen::Vector3d inv = d.cwiseInverse();
+  // Slab test: does the ray meet the box at some s >= 0?
+  auto meets = [&](const Eigen::AlignedBox3d& box) {
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] == 0.0) {
+        if (p[a] < box.min()[a] || p[a] > box.max()[a]) return false;
+        continue;
+      }
+      double t0 = (box.min()[a] - p[a]) * inv[a], t1 = (box.max()[a] - p[a]) * inv[a];
+      if (t0 > t1) std::swap(t0, t1);
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+      if (lo > hi) return false;
+    }
+    return true;
+  };
+  int count = 0;
+  std::int32_t stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[std::size_t(stack[--top])];
+    if (!meets(node.box)) continue;
+    if (node.count == 0) {
+      stack[top++] = node.first;
+      stack[top++] = node.first + 1;
+      continue;
+    }
+    for (std::int32_t k = node.first; k < node.first + node.count; ++k) {
+      // Moller-Trumbore: p + s d = a + u (b - a) + v (c - a), with s > 0 inside the triangle.
+      const Eigen::Vector3d& a = a_[std::size_t(k)];
+      const Eigen::Vector3d e1 = b_[std::size_t(k)] - a, e2 = c_[std::size_t(k)] - a;
+      const Eigen::Vector3d h = d.cross(e2);
+      const double det = e1.dot(h);
+      if (det == 0.0) continue;
+      const Eigen::Vector3d w = p - a;
+      const double u = w.dot(h) / det;
+      if (u < 0.0 || u > 1.0) continue;
+      const Eigen::Vector3d q = w.cross(e1);
+      const double v = d.dot(q) / det;
+      if (v < 0.0 || u + v > 1.0) continue;
+      if (e2.dot(q) / det <= 0.0) continue;
+      // det = e1 . (d x e2) = -d . (e1 x e2): negative where the ray leaves through the front.
+      count += det < 0.0 ? 1 : -1;
+    }
+  }
+  return count;
+}
+
+bool MeshPointDistance::inside(const Eigen::Vector3d& p) const {
+  // Three directions off the axes and off each other, so that no grid-aligned edge lies on them.
+  static const Eigen::Vector3d kRays[3] = {Eigen::Vector3d(0.5377, 0.8193, 0.1987).normalized(),
+                                           Eigen::Vector3d(-0.7071, 0.2843, -0.6476).normalized(),
+                                           Eigen::Vector3d(0.1372, -0.6634, 0.7355).normalized()};
+  const int c0 = rayCrossings(p, kRays[0]);
+  if (rayCrossings(p, kRays[1]) == c0 && rayCrossings(p, kRays[2]) == c0) return c0 >= 1;
+  return windingNumber(p) > 0.5;
 }
 
 }  // namespace twin

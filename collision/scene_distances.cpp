@@ -1,6 +1,4 @@
 // The pair distances of CollisionScene (collision_scene.h).
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -15,16 +13,6 @@ namespace twin {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Eigen::Isometry3d capsulePose(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = 0.5 * (p0 + p1);
-  const Eigen::Vector3d d = p1 - p0;
-  if (d.norm() > 1e-12) {
-    T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d.normalized()).toRotationMatrix();
-  }
-  return T;
-}
 
 // FCL distance between two posed geometries; overlap -> clearance 0 with a contact point as witness
 // on both sides (FCL gives no depth for meshes, LIBRARY_NOTES).
@@ -90,25 +78,25 @@ PairClearance CollisionScene::Impl::ropeMesh(int rope_obj, int mesh_obj, double 
   std::sort(order.begin(), order.end());
   if (order.empty()) return notMeasured(kInf, kInf);
   if (order.front().first > exact_below) return notMeasured(order.front().first, order.front().first);
+  // Each capsule's axis against the mesh's triangles (MeshPointDistance::closestToSegment), in the
+  // mesh's frame: clearance = axis distance - radius, negative as far as the capsule dips into the
+  // surface (down to -radius where its axis crosses a triangle).
+  const RigidGeometry& g = geometry[std::size_t(mesh_obj)];
+  const Eigen::Isometry3d& T = T_world[std::size_t(mesh_obj)];
+  const Eigen::Isometry3d T_inv = T.inverse();
   PairClearance best;
   best.clearance = kInf;
   for (const auto& [lb, k] : order) {
     if (lb >= best.clearance) break;
-    const Eigen::Vector3d p0 = nodes[std::size_t(k)], p1 = nodes[std::size_t(k) + 1];
-    const double len = (p1 - p0).norm();
-    PairClearance d;
-    if (len > 1e-9) {
-      fcl::Capsuled capsule(radius[std::size_t(k)], len);
-      d = fclDistance(geometry[std::size_t(mesh_obj)].bvh.get(), T_world[std::size_t(mesh_obj)], &capsule, capsulePose(p0, p1));
-    } else {
-      fcl::Sphered ball(radius[std::size_t(k)]);
-      d = fclDistance(geometry[std::size_t(mesh_obj)].bvh.get(), T_world[std::size_t(mesh_obj)], &ball, capsulePose(p0, p0));
-    }
-    if (d.clearance < best.clearance) {
-      best = d;
-      std::swap(best.witness_a, best.witness_b);  // a is the rope
-    }
-    if (best.clearance <= 0.0) break;
+    const double rk = radius[std::size_t(k)];
+    const MeshSegmentHit hit = g.points.closestToSegment(T_inv * nodes[std::size_t(k)], T_inv * nodes[std::size_t(k) + 1],
+                                                         best.clearance + rk);
+    if (hit.triangle < 0 || !(hit.distance - rk < best.clearance)) continue;
+    best.clearance = hit.distance - rk;
+    const Eigen::Vector3d on_axis = T * hit.on_segment, on_mesh = T * hit.on_mesh;
+    const Eigen::Vector3d dir = on_mesh - on_axis;
+    best.witness_a = hit.distance > 1e-12 ? Eigen::Vector3d(on_axis + dir * (rk / hit.distance)) : on_axis;  // a is the rope
+    best.witness_b = on_mesh;
   }
   best.lower_bound = best.clearance;
   return best;
@@ -296,8 +284,9 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   if (!rope && best.clearance <= geometry[std::size_t(object)].sample_gap) {
     const RigidGeometry& g = geometry[std::size_t(object)];
     const Eigen::Isometry3d T_inv = T_world[std::size_t(object)].inverse();
-    // The winding number costs a pass over every triangle, so it is asked of the candidates from
-    // the farthest from the surface inward, and the first one inside is the deepest.
+    // Inside-or-not (MeshPointDistance::inside: ray crossings, the winding number where they
+    // disagree) is asked of the candidates from the farthest from the surface inward, and the
+    // first one inside is the deepest.
     struct Near {
       double distance;
       std::uint32_t index;
@@ -314,7 +303,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
       return l.distance != r.distance ? l.distance > r.distance : l.index < r.index;
     });
     for (const Near& c : near) {
-      if (g.points.windingNumber(c.local) <= 0.5) continue;
+      if (!g.points.inside(c.local)) continue;
       best.clearance = -c.distance;
       best.witness_a = T_world[std::size_t(object)] * c.on_mesh;
       best.witness_b = field.points()[c.index].cast<double>();
