@@ -179,6 +179,8 @@ int main(int argc, char** argv) {
   const twin::TimedProgram timed = twin::planProgram(program, robot);
   twin::SceneDescription full;
   full.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
+  // As twin check: the base stands on the floor by design (fixed to the world, not checked).
+  full.environment_allowed.push_back(robot.links[std::size_t(robot.root_link)].name);
   const int rope_nodes = 40;
   const int carriers[2] = {robot.linkIndex("link_3"), robot.linkIndex("link_5")};
   for (int r = 0; r < 2; ++r) {
@@ -235,6 +237,7 @@ int main(int argc, char** argv) {
   twin::ClearanceSamplingParams sp;
   t = Clock::now();
   const twin::ClearanceTimeline timeline = twin::sampleClearance(check_scene, state_at, 0, timed.duration(), motion, sp);
+  const double sampling_wall = since(t);
   twin::InterferenceParams ip;
   const auto events = twin::findInterferenceEvents(timeline, check_scene, [&](int p, double time) {
     check_scene.setState(state_at(time));
@@ -242,10 +245,10 @@ int main(int argc, char** argv) {
   }, ip);
   const double wall = since(t);
   std::printf("whole check: %.2f s program, %zu adaptive samples (finest step %.2f ms, tolerance %.1f mm), %zu pairs, "
-              "%zu measurements, %zu events: %.2f s wall (distance queries %.2f s, posing %.2f s) = %.1fx real time "
+              "%zu measurements, %zu events: %.2f s wall (sampling %.2f s of which distance queries %.2f s and posing %.2f s; events %.2f s) = %.1fx real time "
               "(goal >= 20x)\n",
               timed.duration(), timeline.times_s.size(), timeline.step_s * 1e3, sp.tolerance_m * 1e3, check_scene.pairs().size(),
-              timeline.measurements, events.size(), wall, timeline.measure_seconds, timeline.state_seconds,
+              timeline.measurements, events.size(), wall, sampling_wall, timeline.measure_seconds, timeline.state_seconds, wall - sampling_wall,
               timed.duration() / wall);
   return 0;
 }
