@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
   motion.rope_node_speed_max = ropeSpeed(0.0, timed.duration());
   for (const twin::JointSpeedSpan& js : twin::programJointSpeedSpans(timed)) {
     const double v = ropeSpeed(js.t0_s, js.t1_s);
-    motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {v, v}});
+    motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {v, v}, {js.velocity}});
   }
   twin::ClearanceSamplingParams sp;
   t = Clock::now();

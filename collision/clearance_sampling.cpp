@@ -60,6 +60,7 @@ class PairSpeeds {
           start.T_world_link.push_back(forwardKinematics(robots[r].model, robots[r].T_world_base, s.q[r]));
         }
         start.duration_s = edges_[k + 1] - edges_[k];
+        if (span && span->joint_velocity.size() == motion.joint_speed_max.size()) start.joint_velocity = span->joint_velocity;
       }
       const SpanStart* from = state_at ? &start : nullptr;
       std::vector<double> v(objects, 0.0);

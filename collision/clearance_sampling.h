@@ -36,6 +36,10 @@ struct MotionSpan {
   double t0_s = 0.0, t1_s = 0.0;
   std::vector<Eigen::VectorXd> joint_speed_max;  // per robot, per actuated joint (rad/s, m/s)
   std::vector<double> rope_node_speed_max;       // per rope (m/s); empty: SceneMotion's bound
+  // Optional, per robot: the signed velocity the joints move along within the span (qdot(t) =
+  // lambda(t) joint_velocity, 0 <= lambda <= 1, |joint_velocity| <= joint_speed_max), for the
+  // tighter bound of SpanStart::joint_velocity. Empty or of the wrong size: not used.
+  std::vector<Eigen::VectorXd> joint_velocity;
 };
 
 // Bounds on how fast things move over the checked span.

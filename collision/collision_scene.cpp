@@ -256,6 +256,14 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
   const RigidGeometry& g = m.geometry[std::size_t(object)];
   const Eigen::Vector3d centre = T_world_link ? Eigen::Vector3d((*T_world_link)[std::size_t(obj.link)] * g.centre)
                                               : Eigen::Vector3d::Zero();
+  const Eigen::VectorXd* velocity = nullptr;
+  if (T_world_link && std::size_t(obj.robot) < start->joint_velocity.size() &&
+      start->joint_velocity[std::size_t(obj.robot)].size() == model.dof()) {
+    velocity = &start->joint_velocity[std::size_t(obj.robot)];
+  }
+  // Along the velocity: the sphere centre's velocity and the angular velocity at the start.
+  Eigen::Vector3d v_centre = Eigen::Vector3d::Zero(), omega = Eigen::Vector3d::Zero();
+  double v_l1 = 0.0;
   double reach = m.extent[std::size_t(object)];  // from the current joint's origin, any configuration
   double total = 0.0;
   int link = obj.link;
@@ -267,6 +275,20 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
       double s = 0.0;
       if (j.actuated()) s = std::abs(speed[j.q_index]);
       else s = std::abs(j.mimic->multiplier) * std::abs(speed[model.joints[std::size_t(j.mimic->joint)].q_index]);
+      if (velocity) {
+        double vj = 0.0;
+        if (j.actuated()) vj = (*velocity)[j.q_index];
+        else vj = j.mimic->multiplier * (*velocity)[model.joints[std::size_t(j.mimic->joint)].q_index];
+        const Eigen::Isometry3d& T_joint = (*T_world_link)[std::size_t(link)];
+        const Eigen::Vector3d axis = T_joint.linear() * j.axis;
+        if (j.type == JointType::kPrismatic) {
+          v_centre += vj * axis;
+        } else {
+          omega += vj * axis;
+          v_centre += vj * axis.cross(centre - T_joint.translation());
+        }
+        v_l1 += std::abs(vj);
+      }
       double r = reach;
       if (T_world_link && j.type != JointType::kPrismatic) {
         // The joint frame is its child link's frame. The joints below j (all of `total` so far)
@@ -282,6 +304,10 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
     reach += j.T_parent_joint.translation().norm();
     if (j.type == JointType::kPrismatic) reach += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));
     link = j.parent_link;
+  }
+  if (velocity) {
+    const double along = v_centre.norm() + omega.norm() * g.radius + 3.0 * v_l1 * (v_l1 * start->duration_s) * (reach + 1.0);
+    total = std::min(total, along);
   }
   return total;
 }

@@ -119,6 +119,12 @@ struct SceneParams {
 struct SpanStart {
   std::vector<std::vector<Eigen::Isometry3d>> T_world_link;  // per robot: forwardKinematics at the start
   double duration_s = 0.0;
+  // Optional, per robot: the joints move along this signed velocity, qdot(t) = lambda(t) v with
+  // 0 <= lambda <= 1 (a straight line in joint space). Then the point velocities at the start are
+  // exact (the bounding sphere's centre velocity plus |omega| times its radius) and they change
+  // along the line by at most 3 |v|_1 |dq|_1 (R + 1), |dq|_1 <= |v|_1 duration, R the chain's
+  // reach (the second derivative of a point along q0 + s dq is at most 3 |dq|_1^2 (R + 1)).
+  std::vector<Eigen::VectorXd> joint_velocity;
 };
 
 class CollisionScene {

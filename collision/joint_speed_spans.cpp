@@ -26,7 +26,7 @@ std::vector<JointSpeedSpan> programJointSpeedSpans(const TimedProgram& timed, do
     const double T = s.end_s - s.begin_s;
     if (!(T > 0.0)) continue;
     if (p.delta.size() != dof || !(p.duration_s > 0.0) || dof == 0 || p.delta.cwiseAbs().maxCoeff() == 0.0) {
-      out.push_back({s.begin_s, s.end_s, Eigen::VectorXd::Zero(dof)});
+      out.push_back({s.begin_s, s.end_s, Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof)});
       continue;
     }
     std::vector<double> cuts = {0.0};
@@ -38,9 +38,10 @@ std::vector<JointSpeedSpan> programJointSpeedSpans(const TimedProgram& timed, do
     }
     for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
       const double rate = std::max(progressRate(p, cuts[k]), progressRate(p, cuts[k + 1]));
-      out.push_back({s.begin_s + cuts[k], s.begin_s + cuts[k + 1], p.delta.cwiseAbs() * rate * kSlack});
+      const Eigen::VectorXd velocity = p.delta * (rate * kSlack);
+      out.push_back({s.begin_s + cuts[k], s.begin_s + cuts[k + 1], velocity.cwiseAbs(), velocity});
     }
-    if (T > cuts.back()) out.push_back({s.begin_s + cuts.back(), s.end_s, Eigen::VectorXd::Zero(dof)});  // at rest
+    if (T > cuts.back()) out.push_back({s.begin_s + cuts.back(), s.end_s, Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof)});  // at rest
   }
   return out;
 }
@@ -50,7 +51,8 @@ std::vector<JointSpeedSpan> trajectoryJointSpeedSpans(const Trajectory& tr) {
   for (std::size_t k = 1; k < tr.size(); ++k) {
     const double dt = tr.times[k] - tr.times[k - 1];
     if (!(dt > 0.0)) continue;
-    out.push_back({tr.times[k - 1], tr.times[k], (tr.positions[k] - tr.positions[k - 1]).cwiseAbs() / dt * kSlack});
+    const Eigen::VectorXd velocity = (tr.positions[k] - tr.positions[k - 1]) / dt * kSlack;
+    out.push_back({tr.times[k - 1], tr.times[k], velocity.cwiseAbs(), velocity});
   }
   return out;
 }

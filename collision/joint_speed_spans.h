@@ -13,6 +13,9 @@ namespace twin {
 struct JointSpeedSpan {
   double t0_s = 0.0, t1_s = 0.0;
   Eigen::VectorXd speed;  // per actuated joint: bounds |qdot| on [t0_s, t1_s]
+  // Signed, |velocity| = speed: the joints move along it, qdot(t) = lambda(t) velocity with
+  // 0 <= lambda(t) <= 1 (a synchro-PTP move is a straight line in joint space).
+  Eigen::VectorXd velocity;
 };
 
 // A synchro-PTP program: each phase (accelerate, cruise, decelerate) cut into pieces of at most

@@ -64,7 +64,7 @@ TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
   motion.joint_speed_max.push_back(vmax * (1 + 1e-9));
   // Per-span bounds (the ones `twin check` uses): the fast path steps by them, the reference's
   // fixed step comes from the fastest span of its window.
-  for (const JointSpeedSpan& js : programJointSpeedSpans(timed)) motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {}});
+  for (const JointSpeedSpan& js : programJointSpeedSpans(timed)) motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {}, {js.velocity}});
   const SceneStateAt at = [&](double t) {
     SceneState s;
     s.q.push_back(timed.position(t));

@@ -25,14 +25,30 @@ TEST(JointSpeedSpans, BoundTheScenarioProgramTightly) {
   int still = 0;
   for (std::size_t k = 0; k < spans.size(); ++k) {
     const JointSpeedSpan& s = spans[k];
-    if (k > 0) EXPECT_NEAR(s.t0_s, spans[k - 1].t1_s, 1e-12);  // contiguous
-    if (s.speed.maxCoeff() > 0.0) EXPECT_LE(s.t1_s - s.t0_s, 0.05 + 1e-12);  // waits are one span
+    if (k > 0) {
+      EXPECT_NEAR(s.t0_s, spans[k - 1].t1_s, 1e-12);  // contiguous
+    }
+    if (s.speed.maxCoeff() > 0.0) {
+      EXPECT_LE(s.t1_s - s.t0_s, 0.05 + 1e-12);  // waits are one span
+    }
     Eigen::VectorXd seen = Eigen::VectorXd::Zero(robot.dof());
     for (int i = 0; i <= 200; ++i) {
       const double t = s.t0_s + (s.t1_s - s.t0_s) * i / 200.0;
-      const Eigen::VectorXd v = timed.velocity(t).cwiseAbs();
+      const Eigen::VectorXd qdot = timed.velocity(t);
+      const Eigen::VectorXd v = qdot.cwiseAbs();
       for (int j = 0; j < robot.dof(); ++j) EXPECT_LE(v[j], s.speed[j] * (1 + 1e-9) + 1e-12) << "t " << t << " joint " << j;
       seen = seen.cwiseMax(v);
+      // The joints move along the signed velocity: qdot = lambda velocity, 0 <= lambda <= 1.
+      ASSERT_EQ(s.velocity.size(), robot.dof());
+      EXPECT_NEAR((s.velocity.cwiseAbs() - s.speed).norm(), 0.0, 1e-12);
+      if (s.velocity.norm() > 0.0) {
+        const double lambda = qdot.dot(s.velocity) / s.velocity.squaredNorm();
+        EXPECT_GE(lambda, -1e-9);
+        EXPECT_LE(lambda, 1.0 + 1e-9);
+        EXPECT_NEAR((qdot - lambda * s.velocity).norm(), 0.0, 1e-9 * (1.0 + s.velocity.norm())) << "t " << t;
+      } else {
+        EXPECT_NEAR(qdot.norm(), 0.0, 1e-12);
+      }
     }
     if (s.speed.maxCoeff() == 0.0) {
       ++still;

@@ -118,9 +118,10 @@ TEST(PairSpeedBound, BoundsTheRelativeMotionOfEveryVertex) {
 }
 
 TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
-  // The bound from the configuration at a span's start (SpanStart) against finite differences at
-  // the start, middle and end of a straight joint-space move of that duration, in the world and in
-  // the common link's frame; and it is never above the bound for any configuration.
+  // The bound from the configuration at a span's start (SpanStart), with and without the direction
+  // the joints move along, against finite differences at the start, middle and end of a straight
+  // joint-space move of that duration, in the world and in the common link's frame; and it is
+  // never above the bound for any configuration.
   const RobotModel robot = htR6();
   SceneDescription desc;
   desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
@@ -130,7 +131,7 @@ TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double dt = 1e-5;
-  double sum_from_start = 0.0, sum_any = 0.0;
+  double sum_from_start = 0.0, sum_any = 0.0, sum_along = 0.0, sum_axes = 0.0;
   for (int trial = 0; trial < 40; ++trial) {
     Eigen::VectorXd q(6), qdot(6);
     for (int i = 0; i < 6; ++i) {
@@ -141,6 +142,9 @@ TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
     SpanStart start;
     start.T_world_link.push_back(forwardKinematics(robot, Eigen::Isometry3d::Identity(), q));
     start.duration_s = trial % 2 ? 0.05 : 0.5;
+    // Every other trial also tells the direction the joints move along (the motion below is the
+    // straight line q + qdot t, so it may).
+    if (trial % 4 >= 2) start.joint_velocity.push_back(qdot);
     for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
       const ObjectPair& pair = scene.pairs()[p];
       const int c = scene.commonLink(pair.a, pair.b);
@@ -151,6 +155,14 @@ TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
           EXPECT_LE(bound, any + 1e-12);
           sum_from_start += bound;
           sum_any += any;
+          if (!start.joint_velocity.empty()) {
+            SpanStart axes_only = start;
+            axes_only.joint_velocity.clear();
+            const double from_axes = scene.pointSpeedBound(object, speeds, 0.0, frame, &axes_only);
+            EXPECT_LE(bound, from_axes + 1e-12);
+            sum_along += bound;
+            sum_axes += from_axes;
+          }
           const int link = scene.objects()[std::size_t(object)].link;
           const Mesh& mesh = robot.links[std::size_t(link)].collision.mesh;
           for (const double t : {0.0, 0.5 * start.duration_s, start.duration_s - dt}) {
@@ -169,6 +181,8 @@ TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
   // Tighter on the whole than the configuration-free bound (arms are seldom stretched along
   // every axis at once).
   EXPECT_LT(sum_from_start, 0.9 * sum_any);
+  // Knowing the direction can only help (the joints' contributions add as vectors), and it does.
+  EXPECT_LT(sum_along, sum_axes);
 }
 
 TEST(PairSpeedBound, SamplingHoldsEachPairToItsOwnMargin) {

@@ -26,13 +26,21 @@ std::vector<MotionSpan> checkMotionSpans(const CheckInputs& in, double max_piece
     const double mid = 0.5 * (span.t0_s + span.t1_s);
     for (std::size_t r = 0; r < in.robots.size(); ++r) {
       Eigen::VectorXd v = Eigen::VectorXd::Zero(in.robots[r].model.dof());
+      Eigen::VectorXd along = v;
+      bool straight = true;  // the robot moves along `along` (at rest: zero)
       if (int(r) == moving) {
         // Outside the program's spans the motion holds its end points; without spans, the
-        // whole-motion bound.
-        if (const JointSpeedSpan* s = jointSpeedSpanAt(robot, mid)) v = s->speed;
-        else if (robot.empty()) v = in.motion.joint_speed_max;
+        // whole-motion bound (no direction known).
+        if (const JointSpeedSpan* s = jointSpeedSpanAt(robot, mid)) {
+          v = s->speed;
+          along = s->velocity;
+        } else if (robot.empty()) {
+          v = in.motion.joint_speed_max;
+          straight = false;
+        }
       }
       span.joint_speed_max.push_back(v);
+      if (straight) span.joint_velocity.push_back(along);
     }
     // Rope states: linear between consecutive times, held outside (CheckRopes::at).
     const auto it = std::upper_bound(rope_t.begin(), rope_t.end(), mid);
@@ -47,6 +55,7 @@ std::vector<MotionSpan> checkMotionSpans(const CheckInputs& in, double max_piece
       }
       span.rope_node_speed_max.push_back(v * (1.0 + 1e-9));
     }
+    if (span.joint_velocity.size() != span.joint_speed_max.size()) span.joint_velocity.clear();
     out.push_back(std::move(span));
   }
   return out;
