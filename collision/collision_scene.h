@@ -6,11 +6,13 @@
 // fixed or clamped to, clamp and harness, the first/last rope segments and their clamp links, and
 // the objects fixed to the world against the environment.
 //
-// Distances: mesh-mesh and capsule-mesh through FCL (OBBRSS BVHs, triangle-exact); capsule-capsule
-// and everything against the environment through our own exact point/segment/triangle distances,
-// with the distance field (fast) or the k-d tree alone (exact) to find the candidates. Overlapping
-// meshes give clearance 0 (FCL reports no depth, LIBRARY_NOTES); an environment point inside a
-// closed link mesh gives a negative clearance (winding number, mesh_point_distance.h).
+// Distances: mesh-mesh through FCL (OBBRSS BVHs, triangle-exact); capsule-mesh, capsule-capsule
+// and everything against the environment through our own exact point/segment/triangle distances
+// (mesh_point_distance.h, segment_distance.h), with the distance field (fast) or the k-d tree alone
+// (exact) to find the environment candidates. Overlapping meshes give clearance 0 (FCL reports no
+// depth, LIBRARY_NOTES); a capsule dipping into a mesh's surface gives minus the dip (at most its
+// radius); an environment point inside a closed link mesh gives a negative clearance (inside by
+// ray crossings or the winding number, mesh_point_distance.h).
 #pragma once
 
 #include <Eigen/Core>

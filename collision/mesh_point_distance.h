@@ -1,8 +1,10 @@
-// Exact distance from points to one triangle mesh (a link, a harness piece) in the mesh's frame:
-// the triangles in a bounding-box hierarchy (median splits along the longest axis of their
-// centroids), searched nearest box first, so that a query skips every box that cannot beat the
-// best triangle found so far (closest points per triangle by Ericson's Voronoi regions,
-// closest_point.h; segments: segment_distance.h). The sign comes from the generalized winding number (Jacobson et al., "Robust
+// Exact distance from points and segments to one triangle mesh (a link, a harness piece) in the
+// mesh's frame: the triangles in a bounding-box hierarchy (median splits along the longest axis of
+// their centroids), searched nearest box first, so that a query skips every box that cannot beat
+// the best triangle found so far (closest points per triangle by Ericson's Voronoi regions,
+// closest_point.h; segments: segment_distance.h). Inside or outside: the signed count of ray
+// crossings through the same boxes, which for a closed mesh is its winding number; where three
+// rays disagree (an open mesh), the generalized winding number (Jacobson et al., "Robust
 // Inside-Outside Segmentation using Generalized Winding Numbers", SIGGRAPH 2013): inside a closed
 // mesh it is 1.
 #pragma once
