@@ -272,34 +272,34 @@ double CollisionScene::pointSpeedBound(int object, const std::vector<Eigen::Vect
     if (joint < 0) break;
     const Joint& j = model.joints[std::size_t(joint)];
     if (j.moves()) {
-      double s = 0.0;
-      if (j.actuated()) s = std::abs(speed[j.q_index]);
-      else s = std::abs(j.mimic->multiplier) * std::abs(speed[model.joints[std::size_t(j.mimic->joint)].q_index]);
-      if (velocity) {
-        double vj = 0.0;
-        if (j.actuated()) vj = (*velocity)[j.q_index];
-        else vj = j.mimic->multiplier * (*velocity)[model.joints[std::size_t(j.mimic->joint)].q_index];
-        const Eigen::Isometry3d& T_joint = (*T_world_link)[std::size_t(link)];
-        const Eigen::Vector3d axis = T_joint.linear() * j.axis;
-        if (j.type == JointType::kPrismatic) {
-          v_centre += vj * axis;
-        } else {
-          omega += vj * axis;
-          v_centre += vj * axis.cross(centre - T_joint.translation());
-        }
-        v_l1 += std::abs(vj);
-      }
+      // This joint's entry of a joint-space vector (a mimic joint follows its master).
+      auto of = [&](const Eigen::VectorXd& per_joint) {
+        return j.actuated() ? per_joint[j.q_index]
+                            : j.mimic->multiplier * per_joint[model.joints[std::size_t(j.mimic->joint)].q_index];
+      };
+      const double s = std::abs(of(speed));
+      const bool prismatic = j.type == JointType::kPrismatic;
       double r = reach;
-      if (T_world_link && j.type != JointType::kPrismatic) {
-        // The joint frame is its child link's frame. The joints below j (all of `total` so far)
-        // move the object at most total * duration relative to it within the span.
+      if (T_world_link) {
+        // The joint frame is its child link's frame.
         const Eigen::Isometry3d& T_joint = (*T_world_link)[std::size_t(link)];
         const Eigen::Vector3d axis = T_joint.linear() * j.axis;
         const Eigen::Vector3d d = centre - T_joint.translation();
-        const double from_axis = (d - d.dot(axis) * axis).norm() + g.radius;
-        r = std::min(reach, from_axis + total * start->duration_s);
+        if (velocity) {
+          const double vj = of(*velocity);
+          if (prismatic) {
+            v_centre += vj * axis;
+          } else {
+            omega += vj * axis;
+            v_centre += vj * axis.cross(d);
+          }
+          v_l1 += std::abs(vj);
+        }
+        // The joints below j (all of `total` so far) move the object at most total * duration
+        // relative to it within the span.
+        if (!prismatic) r = std::min(reach, (d - d.dot(axis) * axis).norm() + g.radius + total * start->duration_s);
       }
-      total += j.type == JointType::kPrismatic ? s : s * r;
+      total += prismatic ? s : s * r;
     }
     reach += j.T_parent_joint.translation().norm();
     if (j.type == JointType::kPrismatic) reach += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));

@@ -13,6 +13,14 @@ namespace {
 
 constexpr std::int32_t kLeafSize = 8;
 
+// Pushes the children `left` and left + 1 of an inner node with their bounds, the nearer last so
+// that it is searched first (ties: the left child first).
+void pushNearerLast(std::int32_t left, double bound_left, double bound_right, std::int32_t* stack, int& top) {
+  const bool left_first = bound_left <= bound_right;
+  stack[top++] = left_first ? left + 1 : left;
+  stack[top++] = left_first ? left : left + 1;
+}
+
 }  // namespace
 
 MeshPointDistance::MeshPointDistance(const Mesh& mesh) {
@@ -110,17 +118,8 @@ MeshPointHit MeshPointDistance::closest(const Eigen::Vector3d& p, double upper_b
       }
       continue;
     }
-    // The nearer child last, so it is searched first.
-    const std::int32_t l = node.first, r = node.first + 1;
-    const double dl = nodes_[std::size_t(l)].box.squaredExteriorDistance(p);
-    const double dr = nodes_[std::size_t(r)].box.squaredExteriorDistance(p);
-    if (dl <= dr) {
-      stack[top++] = r;
-      stack[top++] = l;
-    } else {
-      stack[top++] = l;
-      stack[top++] = r;
-    }
+    pushNearerLast(node.first, nodes_[std::size_t(node.first)].box.squaredExteriorDistance(p),
+                   nodes_[std::size_t(node.first) + 1].box.squaredExteriorDistance(p), stack, top);
   }
   if (best_slot >= 0) {
     best.triangle = index_[std::size_t(best_slot)];
@@ -163,15 +162,8 @@ MeshSegmentHit MeshPointDistance::closestToSegment(const Eigen::Vector3d& p0, co
       }
       continue;
     }
-    const std::int32_t l = node.first, r = node.first + 1;
-    const double dl = bound2(nodes_[std::size_t(l)].box), dr = bound2(nodes_[std::size_t(r)].box);
-    if (dl <= dr) {
-      stack[top++] = r;
-      stack[top++] = l;
-    } else {
-      stack[top++] = l;
-      stack[top++] = r;
-    }
+    pushNearerLast(node.first, bound2(nodes_[std::size_t(node.first)].box), bound2(nodes_[std::size_t(node.first) + 1].box),
+                   stack, top);
   }
   if (best_slot >= 0) {
     best.triangle = index_[std::size_t(best_slot)];

@@ -23,6 +23,19 @@ RobotModel htR6() {
   return loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf", lo);
 }
 
+// A pose within 90 % of every joint's range and a velocity within `speed`, drawn from rng.
+void randomMotion(const RobotModel& robot, const Eigen::VectorXd& speed, std::mt19937& rng, Eigen::VectorXd& q,
+                  Eigen::VectorXd& qdot) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  q.resize(robot.dof());
+  qdot.resize(robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
+    q[i] = 0.5 * (j.limits.lower + j.limits.upper) + 0.5 * (j.limits.upper - j.limits.lower) * 0.9 * u(rng);
+    qdot[i] = speed[i] * u(rng);
+  }
+}
+
 int pairOf(const CollisionScene& scene, const std::string& a, const std::string& b) {
   for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
     const ObjectPair& q = scene.pairs()[p];
@@ -61,7 +74,6 @@ TEST(PairSpeedBound, BoundsTheRelativeMotionOfEveryVertex) {
   const Eigen::VectorXd speed = (Eigen::VectorXd(6) << 1.5, 1.2, 1.8, 2.5, 2.5, 3.0).finished();
   const std::vector<Eigen::VectorXd> speeds{speed};
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double dt = 1e-5;
   int checked_pairs = 0;
   double tightest_ratio = 1.0;
@@ -75,12 +87,8 @@ TEST(PairSpeedBound, BoundsTheRelativeMotionOfEveryVertex) {
     EXPECT_LE(va + vb, world + 1e-12);
     tightest_ratio = std::min(tightest_ratio, (va + vb) / world);
     for (int trial = 0; trial < 20; ++trial) {
-      Eigen::VectorXd q(6), qdot(6);
-      for (int i = 0; i < 6; ++i) {
-        const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
-        q[i] = 0.5 * (j.limits.lower + j.limits.upper) + 0.5 * (j.limits.upper - j.limits.lower) * 0.9 * u(rng);
-        qdot[i] = speed[i] * u(rng);
-      }
+      Eigen::VectorXd q, qdot;
+      randomMotion(robot, speed, rng, q, qdot);
       const auto T0 = forwardKinematics(robot, Eigen::Isometry3d::Identity(), q);
       const auto T1 = forwardKinematics(robot, Eigen::Isometry3d::Identity(), q + qdot * dt);
       for (const auto& [object, bound] : {std::pair{pair.a, va}, std::pair{pair.b, vb}}) {
@@ -129,16 +137,11 @@ TEST(PairSpeedBound, FromTheStartPoseHoldsOverTheSpan) {
   const Eigen::VectorXd speed = (Eigen::VectorXd(6) << 1.5, 1.2, 1.8, 2.5, 2.5, 3.0).finished();
   const std::vector<Eigen::VectorXd> speeds{speed};
   std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double dt = 1e-5;
   double sum_from_start = 0.0, sum_any = 0.0, sum_along = 0.0, sum_axes = 0.0;
   for (int trial = 0; trial < 40; ++trial) {
-    Eigen::VectorXd q(6), qdot(6);
-    for (int i = 0; i < 6; ++i) {
-      const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
-      q[i] = 0.5 * (j.limits.lower + j.limits.upper) + 0.5 * (j.limits.upper - j.limits.lower) * 0.9 * u(rng);
-      qdot[i] = speed[i] * u(rng);
-    }
+    Eigen::VectorXd q, qdot;
+    randomMotion(robot, speed, rng, q, qdot);
     SpanStart start;
     start.T_world_link.push_back(forwardKinematics(robot, Eigen::Isometry3d::Identity(), q));
     start.duration_s = trial % 2 ? 0.05 : 0.5;
