@@ -136,6 +136,29 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
   const double claim = std::max(params_.claim_factor * r, params_.claim_min_m + three_sigma);
   const double max_turn = params_.max_turn_deg * std::numbers::pi / 180.0;
   const auto id = std::int32_t(tracks_.size());  // the index it will get
+  // Out of a clamp, the first start_check_factor radii are claimed only once the start is judged:
+  // a face that another harness passes across (rather than its own harness leaving the bore) gives
+  // a track whose first points are mostly that harness's, already claimed.
+  const bool judge_start = start_clamp >= 0;
+  const double start_length = params_.start_check_factor * r;
+  std::vector<std::pair<std::uint32_t, float>> pending;
+  std::size_t pending_taken = 0;
+  auto claim_point = [&](std::uint32_t q, float e) {
+    if (owner_[q] < 0 || e < residual_[q]) {
+      owner_[q] = id;
+      residual_[q] = e;
+    }
+  };
+  auto settle_start = [&]() {  // true: the start is this clamp's own harness
+    if (!judge_start || pending.empty()) return true;
+    const bool rides = 2 * pending_taken > pending.size() && track.end != RopeTrack::End::kTrack;
+    if (!rides) {
+      for (const auto& [q, e] : pending) claim_point(q, e);
+    }
+    pending.clear();
+    return !rides;
+  };
+  bool judging = judge_start;
   std::vector<Neighbour> found;
   double gap = 0.0;
   bool started = false;
@@ -174,10 +197,11 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
     gap = 0.0;
     // A point goes to the track whose tube surface it fits best: a crossing harness keeps its own.
     for (std::size_t m = 0; m < mine.size(); ++m) {
-      const std::uint32_t q = mine[m];
-      if (owner_[q] < 0 || residual[m] < residual_[q]) {
-        owner_[q] = id;
-        residual_[q] = residual[m];
+      if (judging) {
+        pending.emplace_back(mine[m], residual[m]);
+        if (owner_[mine[m]] >= 0) ++pending_taken;
+      } else {
+        claim_point(mine[m], residual[m]);
       }
     }
     const Eigen::Vector3d next = centre + s.mean_t * dir + c.x() * e1 + c.y() * e2;
@@ -188,6 +212,13 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
     centre = next;
     track.centerline.push_back(centre);
     if (arrivedAt(clamps_, start_clamp, centre, previous, track)) break;
+    if (judging && track.length_m >= start_length) {
+      judging = false;
+      if (!settle_start()) {
+        track.end = RopeTrack::End::kRides;
+        return false;
+      }
+    }
     // Running along the same earlier track for a few steps: the same harness (harnesses of
     // other radii that merely cross need longer, as simulated ones may pass through each other).
     const int along = runsAlong(tracks_, tracks_.size(), centre, dir, r);
@@ -202,6 +233,10 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
         break;
       }
     }
+  }
+  if (judging && !settle_start()) {
+    track.end = RopeTrack::End::kRides;
+    return false;
   }
   return started;
 }

@@ -8,7 +8,9 @@
 // Gauss-Newton from the predicted centre, in the plane across the track), the centre moves there,
 // the direction turns by at most max_turn_deg per step, and the slab points on the fitted tube
 // surface are claimed (a point claimed twice goes to the track whose surface it fits better).
-// Occlusion gaps up to max_gap_m are crossed straight ahead. A track ends where it enters a clamp
+// Occlusion gaps up to max_gap_m are crossed straight ahead. Out of a clamp face, the first few
+// radii are claimed only if most of their points are not another track's already: a face that
+// another harness passes across shows that harness, not the clamp's own. A track ends where it enters a clamp
 // along its bore, where it runs along an earlier track (the far end of the same harness, or the
 // trunk a branch joins), or where the harness points run out.
 //
@@ -36,11 +38,15 @@ struct RopeTrackParams {
   double max_turn_deg = 15.0;     // per step (about a radius long)
   double max_length_m = 10.0;
   std::size_t min_points = 6;     // in a slab for a circle fit (and to start a track)
+  // Out of a clamp face, the first start_check_factor radii decide whether the track is the clamp's
+  // own harness: it is not when most of the points it would claim there are another track's.
+  double start_check_factor = 3.0;
   double noise_sigma_m = 0.002;
 };
 
 struct RopeTrack {
-  enum class End { kOpen, kClamp, kTrack };
+  // kRides: out of a clamp face it followed another harness passing across the face (not kept).
+  enum class End { kOpen, kClamp, kTrack, kRides };
   int clamp = -1;  // start: clamp index and mounting surface (-1 lower, +1 upper); -1 for a free start
   int face = 0;
   double radius_m = 0.0;

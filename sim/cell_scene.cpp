@@ -16,6 +16,7 @@ namespace twin::sim {
 namespace {
 
 constexpr double kSampleSpacing = 0.01;  // m between centerline samples of the truth
+constexpr double kObstaclePiece = 0.03;  // m: capsule length of a harness as an obstacle to later ropes
 // A settled rope longer than its rest length by more than this is pulled taut around the links:
 // the harness is too short for its routing.
 constexpr double kMaxStretch = 0.02;
@@ -291,6 +292,28 @@ HarnessTruth buildDynamic(const HarnessSpec& spec, int id, const std::vector<Cla
   return h;
 }
 
+// What a dynamic harness drapes over: the links and the environment, the clamps that do not hold it
+// and the harnesses laid before it (a dress pack goes in one harness after another). Without the
+// last two a rope settles through a neighbouring clamp or inside another harness, and the scan of
+// the cell shows tubes no real dress pack could form.
+std::vector<Collider> ropeObstacles(const std::vector<Collider>& colliders, const HarnessSpec& spec,
+                                    const CellScene& scene) {
+  std::vector<Collider> out = colliders;
+  std::vector<std::string> own = {spec.from_clamp, spec.to_clamp};
+  for (const DynamicBranch& b : spec.dynamic_branches) own.push_back(b.to_clamp);
+  for (const ClampTruth& c : scene.clamps) {
+    if (std::find(own.begin(), own.end(), c.name) == own.end() && !c.mesh.empty()) {
+      out.push_back({c.mesh, Eigen::Isometry3d::Identity(), false, "clamp " + c.name});
+    }
+  }
+  for (const HarnessTruth& h : scene.harnesses) {
+    Mesh tube;
+    for (const HarnessBranchTruth& b : h.branches) tube.append(tubeObstacle(b.centerline, b.radius, kObstaclePiece));
+    if (!tube.empty()) out.push_back({std::move(tube), Eigen::Isometry3d::Identity(), false, "harness " + h.name});
+  }
+  return out;
+}
+
 }  // namespace
 
 CellScene buildCellScene(const CellConfig& cell, const SynthConfig& synth, const std::vector<RobotModel>& robots,
@@ -349,7 +372,8 @@ CellScene buildCellScene(const CellConfig& cell, const SynthConfig& synth, const
       const int r = cell.robotIndex(spec.robot);
       h = buildStatic(spec, int(i), robots[std::size_t(r)], scene.robots[std::size_t(r)], synth.surface_irregularity_m, seed, file);
     } else {
-      h = buildDynamic(spec, int(i), scene.clamps, colliders, floor_z, synth.surface_irregularity_m, seed, file);
+      h = buildDynamic(spec, int(i), scene.clamps, ropeObstacles(colliders, spec, scene), floor_z,
+                       synth.surface_irregularity_m, seed, file);
     }
     const PointLabel label = spec.kind == HarnessSpec::Kind::kStatic ? PointLabel::kStaticHarness : PointLabel::kDynamicHarness;
     scene.surfaces.push_back({h.mesh, label, std::int32_t(i), spec.material});

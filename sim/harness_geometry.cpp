@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "twin/core/closest_point.h"
 #include "twin/core/counter_rng.h"
 #include "twin/core/mesh_primitives.h"
@@ -133,6 +135,33 @@ Mesh irregularTube(const std::vector<Eigen::Vector3d>& path, const std::vector<d
     }
   }
   return m;
+}
+
+Mesh tubeObstacle(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radii, double piece_m) {
+  Mesh out;
+  if (path.size() < 2) return out;
+  // Piece ends at equal arc length; the radius of a piece is the larger of its ends'.
+  std::vector<double> s(path.size(), 0.0);
+  for (std::size_t i = 1; i < path.size(); ++i) s[i] = s[i - 1] + (path[i] - path[i - 1]).norm();
+  const int pieces = std::max(1, int(std::ceil(s.back() / piece_m)));
+  auto at = [&](double t, double& r) {
+    const std::size_t j = std::size_t(std::upper_bound(s.begin(), s.end(), t) - s.begin());
+    const std::size_t b = std::clamp<std::size_t>(j, 1, path.size() - 1), a = b - 1;
+    const double w = s[b] > s[a] ? std::clamp((t - s[a]) / (s[b] - s[a]), 0.0, 1.0) : 0.0;
+    r = (1 - w) * radii[a] + w * radii[b];
+    return Eigen::Vector3d((1 - w) * path[a] + w * path[b]);
+  };
+  for (int k = 0; k < pieces; ++k) {
+    double r0 = 0, r1 = 0;
+    const Eigen::Vector3d p0 = at(s.back() * k / pieces, r0), p1 = at(s.back() * (k + 1) / pieces, r1);
+    const Eigen::Vector3d axis = p1 - p0;
+    const double length = axis.norm();
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = 0.5 * (p0 + p1);
+    if (length > 1e-9) T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / length).toRotationMatrix();
+    out.append(makeCapsule(std::max(r0, r1), std::max(length, 1e-6), 12, 3).transformed(T));
+  }
+  return out;
 }
 
 }  // namespace twin::sim

@@ -32,4 +32,10 @@ double polylineLength(const std::vector<Eigen::Vector3d>& path);
 Mesh irregularTube(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radii,
                    double irregularity_m, std::uint64_t seed, int segments = 20);
 
+// A harness as an obstacle to the ropes draped after it: a chain of capsules of its radius, one per
+// piece of about `piece_m` along `path`. Each capsule is convex and a component of its own, so its
+// convex decomposition (convex_pieces.h) is the capsules themselves, and a later rope rests on the
+// tube instead of passing through it.
+Mesh tubeObstacle(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radii, double piece_m);
+
 }  // namespace twin::sim

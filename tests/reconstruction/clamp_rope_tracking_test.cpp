@@ -137,5 +137,49 @@ TEST(RopeTracker, FreeStartFollowsTheTubeAndReleaseGivesPointsBack) {
   EXPECT_TRUE(tracker.tracks()[0].released);
 }
 
+TEST(RopeTracker, AFaceThatAnotherHarnessPassesAcrossDoesNotTrackIt) {
+  // Tube A sags from clamp 0 to clamp 1 (tracked first). Clamp 2 stands beside it, its axis
+  // across A: A passes 4 cm beyond clamp 2's lower face, and clamp 2's own thinner harness leaves
+  // its upper face straight on.
+  const auto sag = [](double s) { return -0.15 * 0.5 * (1 - std::cos(2 * kPi * s)); };
+  const Eigen::Vector3d at2(0.3, 0.067, sag(0.3));
+  std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0), clampAt({1, 0, 0}, kPi, 1),
+                                            clampAt(at2, kPi / 2, 2)};
+  const double r = 0.025, r2 = 0.016;
+  auto tubeA = [&](double s) { return Eigen::Vector3d(s, 0, sag(s)); };
+  auto own = [&](double s) { return Eigen::Vector3d(at2.x(), s, at2.z()); };
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int> tag;
+  std::mt19937_64 rng(11);
+  const auto none = [](const Eigen::Vector3d&) { return false; };
+  sampleTube(pts, tag, 0, tubeA, 0.02, 0.98, r, none, rng);
+  sampleTube(pts, tag, 1, own, at2.y() + 0.02, at2.y() + 0.35, r2, none, rng);
+
+  RopeTrackParams params;
+  params.noise_sigma_m = 0.0005;
+  RopeTracker tracker(pts, clamps, params);
+  tracker.trackFromClamps({r, r, r2});
+  tracker.finish();
+  std::size_t from_upper = 0;
+  for (const RopeTrack& t : tracker.tracks()) {
+    if (t.clamp != 2) continue;
+    EXPECT_EQ(t.face, 1) << "a track out of the face that tube A passes";
+    ++from_upper;
+  }
+  EXPECT_EQ(from_upper, 1u);
+  // Every point keeps to its own tube's tracks.
+  std::size_t wrong = 0, a_points = 0, a_claimed = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const std::int32_t o = tracker.owner()[k];
+    if (tag[k] == 0) {
+      ++a_points;
+      if (o >= 0) ++a_claimed;
+    }
+    if (o >= 0 && (tracker.tracks()[std::size_t(o)].clamp == 2) != (tag[k] == 1)) ++wrong;
+  }
+  EXPECT_GE(double(a_claimed), 0.97 * double(a_points));
+  EXPECT_EQ(wrong, 0u);
+}
+
 }  // namespace
 }  // namespace twin

@@ -2,10 +2,13 @@
 // concave L-shaped solid whose pieces must cover it (every vertex and random interior points
 // inside some hull) without much excess volume, and the real robot link meshes.
 #include "sim/convex_pieces.h"
+#include "sim/harness_geometry.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -109,6 +112,50 @@ TEST(ConvexPieces, SharedRobotLinksAreCovered) {
 TEST(ConvexPieces, DemoRobotLinksAndClampsAreCovered) {
   checkLinkMeshes(test::sourceDir() / "assets" / "robots" / "ht_r6" / "meshes" / "collision", 8);
   checkLinkMeshes(test::sourceDir() / "assets" / "clamps", 2);
+}
+
+// A harness as an obstacle to later ropes (harness_geometry.h): its capsules decompose into
+// themselves, and together they hold every point within the tube's radius of its centerline and
+// none much beyond it (the oracle: the distance to the polyline).
+TEST(ConvexPieces, HarnessObstacleIsItsTubeInConvexPieces) {
+  std::vector<Eigen::Vector3d> path;
+  for (int k = 0; k <= 60; ++k) {  // a bent route, half a metre, 90 degrees around
+    const double a = 0.5 * M_PI * k / 60.0;
+    path.emplace_back(0.3 * std::sin(a), 0.3 * (1 - std::cos(a)), 0.05 * a);
+  }
+  const std::vector<double> radii(path.size(), 0.02);
+  const Mesh tube = tubeObstacle(path, radii, 0.03);
+  const ConvexPiecesResult r = convexPieces(tube);
+  double length = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  EXPECT_EQ(r.pieces.size(), std::size_t(std::ceil(length / 0.03)));
+  auto toPath = [&](const Eigen::Vector3d& p) {
+    double best = 1e9;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector3d d = path[i] - path[i - 1];
+      const double t = std::clamp((p - path[i - 1]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (path[i - 1] + t * d - p).norm());
+    }
+    return best;
+  };
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-0.05, 0.35);
+  int inside = 0, outside = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng) * 0.4);
+    const double d = toPath(p);
+    bool in = false;
+    for (const ConvexPiece& piece : r.pieces) in = in || insideHull(piece.hull, p, 1e-9);
+    if (d < 0.9 * 0.02) {
+      EXPECT_TRUE(in) << p.transpose();
+      ++inside;
+    } else if (d > 1.05 * 0.02) {
+      EXPECT_FALSE(in) << p.transpose() << " at " << d;
+      ++outside;
+    }
+  }
+  EXPECT_GT(inside, 50);
+  EXPECT_GT(outside, 1000);
 }
 
 TEST(ConvexPieces, BadMeshThrows) {
