@@ -134,7 +134,12 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
   const double slab = params_.slab_factor * r;
   const double lateral = params_.search_factor * r + three_sigma;
   const double claim = std::max(params_.claim_factor * r, params_.claim_min_m + three_sigma);
-  const double max_turn = params_.max_turn_deg * std::numbers::pi / 180.0;
+  // A harness bends no tighter than its minimum bend radius: per step of length l the direction
+  // turns by at most l / R_bend, and the centre leaves the straight line by at most the sagitta
+  // of that bend over the slab plus the noise. A track over or along another harness is then not
+  // pulled onto it.
+  const double bend_radius = params_.min_bend_radius_factor * r;
+  const double sigma = params_.noise_sigma_m;
   const auto id = std::int32_t(tracks_.size());  // the index it will get
   // Out of a clamp, the first start_check_factor radii are claimed only once the start is judged:
   // a face that another harness passes across (rather than its own harness leaving the bore) gives
@@ -179,7 +184,8 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
       if (skip()) break;
       continue;
     }
-    const double max_offset = started ? r : start_offset;
+    const double bend_offset = s.mean_t * std::tan(std::min(s.mean_t / bend_radius, 0.5 * std::numbers::pi)) + sigma;
+    const double max_offset = started ? std::min(r, bend_offset) : start_offset;
     const Eigen::Vector2d c = fitCircleCentre(s.across, r, Eigen::Vector2d::Zero(), claim, max_offset);
     std::vector<std::uint32_t> mine;
     std::vector<float> residual;
@@ -206,7 +212,7 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
     }
     const Eigen::Vector3d next = centre + s.mean_t * dir + c.x() * e1 + c.y() * e2;
     const Eigen::Vector3d step = next - centre;
-    if (step.norm() > 1e-9) dir = limitTurn(dir, step.normalized(), max_turn);
+    if (step.norm() > 1e-9) dir = limitTurn(dir, step.normalized(), step.norm() / bend_radius);
     track.length_m += step.norm();
     const Eigen::Vector3d previous = centre;
     centre = next;
@@ -243,6 +249,7 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
 
 void RopeTracker::trackFromClamps(const std::vector<double>& radii) {
   if (!search_) return;
+  std::vector<std::size_t> rode;
   for (std::size_t k = 0; k < clamps_.size(); ++k) {
     for (const int face : {-1, 1}) {
       const CuttingPlane& plane = face < 0 ? clamps_[k].lower : clamps_[k].upper;
@@ -253,9 +260,59 @@ void RopeTracker::trackFromClamps(const std::vector<double>& radii) {
       // Out of the bore the harness is coaxial with the clamp: the first centre stays near it.
       const bool started = grow(track, plane.point, plane.normal, int(k), 0.5 * radii[k]);
       // A surface whose harness is already traced ahead still tells which harness it holds.
+      if (track.end == RopeTrack::End::kRides) rode.push_back(k);
       if (started || track.end == RopeTrack::End::kTrack) tracks_.push_back(std::move(track));
     }
   }
+  // A clamp whose face only showed another harness passing by, and that holds no track of its own:
+  // its harness bends out of the bore at once or is hidden next to the clamp. It is picked up
+  // where it shows, among the points no track claimed around the clamp.
+  for (std::size_t k : rode) {
+    bool held = false;
+    for (const RopeTrack& t : tracks_) {
+      held = held || t.clamp == int(k) || (t.end == RopeTrack::End::kClamp && t.end_clamp == int(k));
+    }
+    if (!held) trackNearClamp(k, radii[k]);
+  }
+}
+
+void RopeTracker::trackNearClamp(std::size_t k, double radius) {
+  const ClampCuttingPlanes& c = clamps_[k];
+  const Eigen::Vector3d centre = c.T_world_clamp.translation();
+  const double reach = 0.5 * c.body.diagonal().norm() + params_.near_clamp_factor * radius;
+  std::vector<Neighbour> found;
+  search_->radius(centre.cast<float>(), float(reach), found);
+  // The free point nearest the clamp outside its body, and the free points within two radii of it.
+  std::int64_t nearest = -1;
+  double nearest_d = reach;
+  for (const Neighbour& f : found) {
+    const Eigen::Vector3d p = points_[f.index].cast<double>();
+    if (owner_[f.index] >= 0 || c.insideBody(p, 0.5 * radius)) continue;
+    const double d = (p - centre).norm();
+    if (d < nearest_d || (d == nearest_d && std::int64_t(f.index) < nearest)) {
+      nearest_d = d;
+      nearest = std::int64_t(f.index);
+    }
+  }
+  if (nearest < 0) return;
+  const Eigen::Vector3d p0 = points_[std::size_t(nearest)].cast<double>();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t count = 0;
+  for (const Neighbour& f : found) {
+    const Eigen::Vector3d p = points_[f.index].cast<double>();
+    if (owner_[f.index] >= 0 || (p - p0).norm() > 2.0 * radius) continue;
+    mean += p;
+    ++count;
+  }
+  if (count < params_.min_points) return;
+  mean /= double(count);
+  // The harness leaves the clamp: from the clamp towards where its first points lie.
+  const Eigen::Vector3d dir = mean - centre;
+  if (dir.norm() < 1e-9) return;
+  const int t = trackFrom(mean - dir.normalized() * radius, dir.normalized(), radius);
+  if (t < 0) return;
+  tracks_[std::size_t(t)].clamp = int(k);
+  tracks_[std::size_t(t)].face = c.side(mean) < 0 ? -1 : 1;
 }
 
 int RopeTracker::trackFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& dir, double radius) {

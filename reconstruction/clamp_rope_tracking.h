@@ -6,7 +6,7 @@
 // each mounting surface that has harness points beyond it, a track steps along the harness: the
 // points in a slab ahead of the current centre are fitted with a circle of that radius (robust
 // Gauss-Newton from the predicted centre, in the plane across the track), the centre moves there,
-// the direction turns by at most max_turn_deg per step, and the slab points on the fitted tube
+// the direction turns no tighter than the minimum bend radius, and the slab points on the fitted tube
 // surface are claimed (a point claimed twice goes to the track whose surface it fits better).
 // Occlusion gaps up to max_gap_m are crossed straight ahead. Out of a clamp face, the first few
 // radii are claimed only if most of their points are not another track's already: a face that
@@ -35,12 +35,17 @@ struct RopeTrackParams {
   double claim_factor = 0.4;      // claimed: | distance from axis - radius | <= claim_factor * radius
   double claim_min_m = 0.006;     // ... and at least this (+ 3 sigma)
   double max_gap_m = 0.10;        // occlusion crossed straight ahead (m)
-  double max_turn_deg = 15.0;     // per step (about a radius long)
+  // Minimum bend radius of a harness in its radii (3 diameters; simulated dress packs bend at 7
+  // radii or more, except where a clamp holds them).
+  double min_bend_radius_factor = 6.0;
   double max_length_m = 10.0;
   std::size_t min_points = 6;     // in a slab for a circle fit (and to start a track)
   // Out of a clamp face, the first start_check_factor radii decide whether the track is the clamp's
   // own harness: it is not when most of the points it would claim there are another track's.
   double start_check_factor = 3.0;
+  // Such a clamp's harness is then looked for among the free points within near_clamp_factor
+  // radii of its body.
+  double near_clamp_factor = 5.0;
   double noise_sigma_m = 0.002;
 };
 
@@ -86,6 +91,9 @@ class RopeTracker {
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
 
  private:
+  // A track for clamp k from the free points around its body, when its faces showed only another
+  // harness passing by.
+  void trackNearClamp(std::size_t k, double radius);
   // Steps `track` from `centre` along `dir`; `start_tolerance` bounds the first fit's offset.
   bool grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d dir, int start_clamp, double start_offset);
 

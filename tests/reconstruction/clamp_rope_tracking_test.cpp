@@ -181,5 +181,98 @@ TEST(RopeTracker, AFaceThatAnotherHarnessPassesAcrossDoesNotTrackIt) {
   EXPECT_EQ(wrong, 0u);
 }
 
+TEST(RopeTracker, AClampWhoseHarnessBendsAwayAtOnceIsFoundAroundIt) {
+  // As above, but clamp 2's own harness leaves the bore in a tight bend and runs up beside the
+  // clamp body, behind its upper face: neither face sees it straight ahead.
+  const auto sag = [](double s) { return -0.15 * 0.5 * (1 - std::cos(2 * kPi * s)); };
+  const Eigen::Vector3d at2(0.3, 0.067, sag(0.3));
+  std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0), clampAt({1, 0, 0}, kPi, 1),
+                                            clampAt(at2, kPi / 2, 2)};
+  const double r = 0.025, r2 = 0.016;
+  auto tubeA = [&](double s) { return Eigen::Vector3d(s, 0, sag(s)); };
+  auto own = [&](double s) { return Eigen::Vector3d(at2.x(), at2.y(), at2.z() + s); };
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int> tag;
+  std::mt19937_64 rng(13);
+  const auto none = [](const Eigen::Vector3d&) { return false; };
+  sampleTube(pts, tag, 0, tubeA, 0.02, 0.98, r, none, rng);
+  sampleTube(pts, tag, 1, own, 0.07, 0.40, r2, none, rng);
+
+  RopeTrackParams params;
+  params.noise_sigma_m = 0.0005;
+  RopeTracker tracker(pts, clamps, params);
+  tracker.trackFromClamps({r, r, r2});
+  tracker.finish();
+  int found = -1;
+  for (std::size_t t = 0; t < tracker.tracks().size(); ++t) {
+    if (tracker.tracks()[t].clamp == 2) {
+      EXPECT_EQ(found, -1) << "two tracks for clamp 2";
+      found = int(t);
+    }
+  }
+  ASSERT_GE(found, 0);
+  std::size_t own_points = 0, own_claimed = 0, a_taken = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const bool mine = tracker.owner()[k] == found;
+    if (tag[k] == 1) {
+      ++own_points;
+      if (mine) ++own_claimed;
+    } else if (mine) {
+      ++a_taken;
+    }
+  }
+  EXPECT_GE(double(own_claimed), 0.9 * double(own_points));
+  EXPECT_EQ(a_taken, 0u);
+  // Its centerline runs up the harness axis.
+  for (const Eigen::Vector3d& c : tracker.tracks()[std::size_t(found)].centerline) {
+    EXPECT_LT(std::hypot(c.x() - at2.x(), c.y() - at2.y()), 0.5 * r2) << c.transpose();
+  }
+}
+
+TEST(RopeTracker, ATrackCrossingOverAThickerTubeKeepsItsCourse) {
+  // A thin harness lies across a thicker untracked tube (a static pack) and continues straight
+  // on; the track must not turn onto the thicker tube's surface, which is tighter than the thin
+  // harness can bend.
+  const std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0)};
+  const double r = 0.016, R = 0.025;
+  auto thin = [](double s) { return Eigen::Vector3d(s, 0, 0); };
+  // The thick tube's axis is skew to the thin one, 60 degrees down from the horizontal, and
+  // touches it from below at x = 0.3 (offset along the common perpendicular).
+  const Eigen::Vector3d d(0, 0.5, -std::sqrt(0.75)), n = -Eigen::Vector3d::UnitX().cross(d);
+  const Eigen::Vector3d foot = Eigen::Vector3d(0.3, 0, 0) + (r + R) * n;
+  auto thick = [&](double s) { return Eigen::Vector3d(foot + s * d); };
+  auto inThin = [&](const Eigen::Vector3d& p) { return std::hypot(p.y(), p.z()) < r; };
+  auto inThick = [&](const Eigen::Vector3d& p) { return (p - foot - (p - foot).dot(d) * d).norm() < R; };
+  // Seen from above: the thin harness shows its upper side only, and near the crossing (where
+  // it rests on the thick tube) one point in three of it.
+  int count = 0;
+  auto hiddenThin = [&](const Eigen::Vector3d& p) {
+    if (inThick(p) || p.z() < -0.3 * r) return true;
+    return p.x() > 0.22 && p.x() < 0.42 && (count++ % 3) != 0;
+  };
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int> tag;
+  std::mt19937_64 rng(17);
+  sampleTube(pts, tag, 0, thin, 0.02, 0.6, r, hiddenThin, rng);
+  sampleTube(pts, tag, 1, thick, -0.4, 0.4, R, inThin, rng);
+  RopeTrackParams params;
+  params.noise_sigma_m = 0.0005;
+  RopeTracker tracker(pts, clamps, params);
+  tracker.trackFromClamps({r});
+  tracker.finish();
+  ASSERT_GE(tracker.tracks().size(), 1u);
+  const RopeTrack& t = tracker.tracks()[0];
+  EXPECT_GT(t.centerline.back().x(), 0.55);
+  // It may be drawn towards the thick tube where it rests on it, but stays on its own harness.
+  for (const Eigen::Vector3d& c : t.centerline) EXPECT_LT(std::hypot(c.y(), c.z()), r) << c.transpose();
+  std::size_t thick_taken = 0, thick_points = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (tag[k] != 1) continue;
+    ++thick_points;
+    if (tracker.owner()[k] >= 0) ++thick_taken;
+  }
+  EXPECT_LT(double(thick_taken), 0.05 * double(thick_points));
+}
+
 }  // namespace
 }  // namespace twin
