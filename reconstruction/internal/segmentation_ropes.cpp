@@ -99,14 +99,23 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
     if (tr.end == RopeTrack::End::kClamp) out.rope_clamps[r].push_back(tr.end_clamp);
     out.rope_radius[r] = std::max(out.rope_radius[r], tr.radius_m);
   }
+  // A rope one of whose tracks lost its harness (ended with no clamp or track ahead).
+  std::vector<bool> rope_open(out.ropes.size(), false);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (tracks[t].end == RopeTrack::End::kOpen) rope_open[std::size_t(rope_of_track[t])] = true;
+  }
   std::vector<std::int32_t> rope_of_point(points.size(), -1);
   for (std::size_t k = 0; k < points.size(); ++k) {
     const std::int32_t t = tracker.owner()[k];
     if (t >= 0) rope_of_point[k] = rope_of_track[std::size_t(t)];
   }
 
-  // Left over: pieces of unclaimed points. A piece lying mostly along a harness (its silhouette,
-  // points off the fitted surface) belongs to it.
+  // Left over: pieces of unclaimed points. A piece lying along a harness (its silhouette, points
+  // off the fitted surface: nearly all of them near the harness's claimed points) belongs to it.
+  // A piece lying along a lost harness and another of its radius at once is where the lost one
+  // went on: they are one harness (a branch tracked from its own clamp and lost before it reached
+  // the junction).
+  DisjointSets rope_sets(out.ropes.size());
   std::vector<Eigen::Vector3f> claimed_pos;
   std::vector<std::int32_t> claimed_rope;
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -133,17 +142,36 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
         best_count = count;
       }
     }
-    if (best >= 0 && 2 * best_count >= piece.size()) {
-      for (std::uint32_t k : piece) rope_of_point[k] = best;
-      continue;
+    if (best >= 0) {
+      std::vector<std::int32_t> partners;
+      std::size_t bridged = best_count;
+      for (const auto& [r, count] : near_rope) {
+        if (r == best || count < tp.min_points || best_count < tp.min_points) continue;
+        const double ra = out.rope_radius[std::size_t(r)], rb = out.rope_radius[std::size_t(best)];
+        if (std::abs(ra - rb) > 0.25 * std::max(ra, rb)) continue;
+        if (!rope_open[std::size_t(r)] && !rope_open[std::size_t(best)]) continue;
+        partners.push_back(r);
+        bridged += count;
+      }
+      if (4 * bridged >= 3 * piece.size()) {
+        for (std::int32_t r : partners) rope_sets.unite(std::uint32_t(r), std::uint32_t(best));
+        for (std::uint32_t k : piece) rope_of_point[k] = best;
+        continue;
+      }
     }
     std::vector<std::size_t> cloud_points;
     for (std::uint32_t k : piece) cloud_points.push_back(points[k]);
     std::sort(cloud_points.begin(), cloud_points.end());
     out.leftovers.push_back(std::move(cloud_points));
   }
+  for (std::size_t r = 0; r < out.ropes.size(); ++r) {
+    const std::uint32_t root = rope_sets.find(std::uint32_t(r));
+    if (root == r) continue;
+    out.rope_clamps[root].insert(out.rope_clamps[root].end(), out.rope_clamps[r].begin(), out.rope_clamps[r].end());
+    out.rope_radius[root] = std::max(out.rope_radius[root], out.rope_radius[r]);
+  }
   for (std::size_t k = 0; k < points.size(); ++k) {
-    if (rope_of_point[k] >= 0) out.ropes[std::size_t(rope_of_point[k])].push_back(points[k]);
+    if (rope_of_point[k] >= 0) out.ropes[rope_sets.find(std::uint32_t(rope_of_point[k]))].push_back(points[k]);
   }
   // Ropes in the order of their first point, without empty ones (a surface whose harness was
   // traced from its other end has its clamps merged into that one).

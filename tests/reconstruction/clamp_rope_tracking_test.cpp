@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <memory>
 #include <random>
 
 #include "twin/core/mesh_primitives.h"
@@ -63,6 +64,17 @@ void sampleTube(std::vector<Eigen::Vector3f>& out, std::vector<int>& tag, int id
       tag.push_back(id);
     }
   }
+}
+
+// Tracks the tubes' points out of the clamps (noise 0.5 mm), points given to their tracks.
+std::unique_ptr<RopeTracker> trackTubes(const std::vector<Eigen::Vector3f>& pts, const std::vector<ClampCuttingPlanes>& clamps,
+                                        const std::vector<double>& radii) {
+  RopeTrackParams params;
+  params.noise_sigma_m = 0.0005;
+  auto tracker = std::make_unique<RopeTracker>(pts, clamps, params);
+  tracker->trackFromClamps(radii);
+  tracker->finish();
+  return tracker;
 }
 
 TEST(RopeTracker, FollowsASaggingTubeFromClampToClampThroughACrossingOne) {
@@ -137,31 +149,33 @@ TEST(RopeTracker, FreeStartFollowsTheTubeAndReleaseGivesPointsBack) {
   EXPECT_TRUE(tracker.tracks()[0].released);
 }
 
+// Tube A (radius 0.025) sags from clamp 0 to clamp 1 and is tracked first. Clamp 2 (bore
+// 0.016) stands beside it, its axis across A: A passes 4 cm beyond clamp 2's lower face.
+// `own(s)` is the axis of clamp 2's own harness (tag 1) for s in [s0, s1].
+constexpr double kTubeA = 0.025, kOwn = 0.016;
+const Eigen::Vector3d kAt2(0.3, 0.067, -0.15 * 0.5 * (1 - std::cos(2 * kPi * 0.3)));
+
+template <class Own>
+std::unique_ptr<RopeTracker> trackBesideTubeA(Own own, double s0, double s1, unsigned seed, std::vector<Eigen::Vector3f>& pts,
+                                              std::vector<int>& tag) {
+  const std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0), clampAt({1, 0, 0}, kPi, 1),
+                                                  clampAt(kAt2, kPi / 2, 2)};
+  auto tubeA = [](double s) { return Eigen::Vector3d(s, 0, -0.15 * 0.5 * (1 - std::cos(2 * kPi * s))); };
+  std::mt19937_64 rng(seed);
+  const auto none = [](const Eigen::Vector3d&) { return false; };
+  sampleTube(pts, tag, 0, tubeA, 0.02, 0.98, kTubeA, none, rng);
+  sampleTube(pts, tag, 1, own, s0, s1, kOwn, none, rng);
+  return trackTubes(pts, clamps, {kTubeA, kTubeA, kOwn});
+}
+
 TEST(RopeTracker, AFaceThatAnotherHarnessPassesAcrossDoesNotTrackIt) {
-  // Tube A sags from clamp 0 to clamp 1 (tracked first). Clamp 2 stands beside it, its axis
-  // across A: A passes 4 cm beyond clamp 2's lower face, and clamp 2's own thinner harness leaves
-  // its upper face straight on.
-  const auto sag = [](double s) { return -0.15 * 0.5 * (1 - std::cos(2 * kPi * s)); };
-  const Eigen::Vector3d at2(0.3, 0.067, sag(0.3));
-  std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0), clampAt({1, 0, 0}, kPi, 1),
-                                            clampAt(at2, kPi / 2, 2)};
-  const double r = 0.025, r2 = 0.016;
-  auto tubeA = [&](double s) { return Eigen::Vector3d(s, 0, sag(s)); };
-  auto own = [&](double s) { return Eigen::Vector3d(at2.x(), s, at2.z()); };
+  // Clamp 2's own harness leaves its upper face straight on.
   std::vector<Eigen::Vector3f> pts;
   std::vector<int> tag;
-  std::mt19937_64 rng(11);
-  const auto none = [](const Eigen::Vector3d&) { return false; };
-  sampleTube(pts, tag, 0, tubeA, 0.02, 0.98, r, none, rng);
-  sampleTube(pts, tag, 1, own, at2.y() + 0.02, at2.y() + 0.35, r2, none, rng);
-
-  RopeTrackParams params;
-  params.noise_sigma_m = 0.0005;
-  RopeTracker tracker(pts, clamps, params);
-  tracker.trackFromClamps({r, r, r2});
-  tracker.finish();
+  auto own = [](double s) { return Eigen::Vector3d(kAt2.x(), s, kAt2.z()); };
+  const auto tracker = trackBesideTubeA(own, kAt2.y() + 0.02, kAt2.y() + 0.35, 11, pts, tag);
   std::size_t from_upper = 0;
-  for (const RopeTrack& t : tracker.tracks()) {
+  for (const RopeTrack& t : tracker->tracks()) {
     if (t.clamp != 2) continue;
     EXPECT_EQ(t.face, 1) << "a track out of the face that tube A passes";
     ++from_upper;
@@ -170,39 +184,25 @@ TEST(RopeTracker, AFaceThatAnotherHarnessPassesAcrossDoesNotTrackIt) {
   // Every point keeps to its own tube's tracks.
   std::size_t wrong = 0, a_points = 0, a_claimed = 0;
   for (std::size_t k = 0; k < pts.size(); ++k) {
-    const std::int32_t o = tracker.owner()[k];
+    const std::int32_t o = tracker->owner()[k];
     if (tag[k] == 0) {
       ++a_points;
       if (o >= 0) ++a_claimed;
     }
-    if (o >= 0 && (tracker.tracks()[std::size_t(o)].clamp == 2) != (tag[k] == 1)) ++wrong;
+    if (o >= 0 && (tracker->tracks()[std::size_t(o)].clamp == 2) != (tag[k] == 1)) ++wrong;
   }
   EXPECT_GE(double(a_claimed), 0.97 * double(a_points));
   EXPECT_EQ(wrong, 0u);
 }
 
 TEST(RopeTracker, AClampWhoseHarnessBendsAwayAtOnceIsFoundAroundIt) {
-  // As above, but clamp 2's own harness leaves the bore in a tight bend and runs up beside the
-  // clamp body, behind its upper face: neither face sees it straight ahead.
-  const auto sag = [](double s) { return -0.15 * 0.5 * (1 - std::cos(2 * kPi * s)); };
-  const Eigen::Vector3d at2(0.3, 0.067, sag(0.3));
-  std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0), clampAt({1, 0, 0}, kPi, 1),
-                                            clampAt(at2, kPi / 2, 2)};
-  const double r = 0.025, r2 = 0.016;
-  auto tubeA = [&](double s) { return Eigen::Vector3d(s, 0, sag(s)); };
-  auto own = [&](double s) { return Eigen::Vector3d(at2.x(), at2.y(), at2.z() + s); };
+  // Clamp 2's own harness leaves the bore in a tight bend and runs up beside the clamp body,
+  // behind its upper face: neither face sees it straight ahead.
   std::vector<Eigen::Vector3f> pts;
   std::vector<int> tag;
-  std::mt19937_64 rng(13);
-  const auto none = [](const Eigen::Vector3d&) { return false; };
-  sampleTube(pts, tag, 0, tubeA, 0.02, 0.98, r, none, rng);
-  sampleTube(pts, tag, 1, own, 0.07, 0.40, r2, none, rng);
-
-  RopeTrackParams params;
-  params.noise_sigma_m = 0.0005;
-  RopeTracker tracker(pts, clamps, params);
-  tracker.trackFromClamps({r, r, r2});
-  tracker.finish();
+  auto own = [](double s) { return Eigen::Vector3d(kAt2.x(), kAt2.y(), kAt2.z() + s); };
+  const auto tracker_ptr = trackBesideTubeA(own, 0.07, 0.40, 13, pts, tag);
+  const RopeTracker& tracker = *tracker_ptr;
   int found = -1;
   for (std::size_t t = 0; t < tracker.tracks().size(); ++t) {
     if (tracker.tracks()[t].clamp == 2) {
@@ -225,7 +225,7 @@ TEST(RopeTracker, AClampWhoseHarnessBendsAwayAtOnceIsFoundAroundIt) {
   EXPECT_EQ(a_taken, 0u);
   // Its centerline runs up the harness axis.
   for (const Eigen::Vector3d& c : tracker.tracks()[std::size_t(found)].centerline) {
-    EXPECT_LT(std::hypot(c.x() - at2.x(), c.y() - at2.y()), 0.5 * r2) << c.transpose();
+    EXPECT_LT(std::hypot(c.x() - kAt2.x(), c.y() - kAt2.y()), 0.5 * kOwn) << c.transpose();
   }
 }
 
@@ -255,11 +255,8 @@ TEST(RopeTracker, ATrackCrossingOverAThickerTubeKeepsItsCourse) {
   std::mt19937_64 rng(17);
   sampleTube(pts, tag, 0, thin, 0.02, 0.6, r, hiddenThin, rng);
   sampleTube(pts, tag, 1, thick, -0.4, 0.4, R, inThin, rng);
-  RopeTrackParams params;
-  params.noise_sigma_m = 0.0005;
-  RopeTracker tracker(pts, clamps, params);
-  tracker.trackFromClamps({r});
-  tracker.finish();
+  const auto tracker_ptr = trackTubes(pts, clamps, {r});
+  const RopeTracker& tracker = *tracker_ptr;
   ASSERT_GE(tracker.tracks().size(), 1u);
   const RopeTrack& t = tracker.tracks()[0];
   EXPECT_GT(t.centerline.back().x(), 0.55);
