@@ -15,7 +15,9 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include <algorithm>
 #include <map>
+#include <tuple>
 #include <utility>
 
 namespace twin::internal {
@@ -59,6 +61,37 @@ Mesh fromSurfaceMesh(SurfaceMesh& sm) {
   return out;
 }
 
+// The same surface in one order: vertices sorted by position, each triangle starting at its
+// smallest vertex (orientation kept), triangles sorted. Corefinement returns the same triangles
+// in an order that follows the heap layout of the process (it differs between --threads 1 and 2),
+// and DESIGN.md asks for the same bytes with any thread count.
+Mesh canonicalOrder(const Mesh& mesh) {
+  std::vector<int> order(mesh.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  auto key = [&](int i) {
+    const Eigen::Vector3d& v = mesh.vertices[std::size_t(i)];
+    return std::make_tuple(v.x(), v.y(), v.z(), i);
+  };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<int> new_index(order.size());
+  Mesh out;
+  out.vertices.reserve(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    new_index[std::size_t(order[k])] = int(k);
+    out.vertices.push_back(mesh.vertices[std::size_t(order[k])]);
+  }
+  out.triangles.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    Eigen::Vector3i r(new_index[std::size_t(t[0])], new_index[std::size_t(t[1])], new_index[std::size_t(t[2])]);
+    while (r[0] > r[1] || r[0] > r[2]) r = Eigen::Vector3i(r[1], r[2], r[0]);
+    out.triangles.push_back(r);
+  }
+  std::sort(out.triangles.begin(), out.triangles.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return std::make_tuple(a[0], a[1], a[2]) < std::make_tuple(b[0], b[1], b[2]);
+  });
+  return out;
+}
+
 }  // namespace
 
 MeshUnionResult unionClosedMeshes(const std::vector<Mesh>& parts) {
@@ -86,7 +119,7 @@ MeshUnionResult unionClosedMeshes(const std::vector<Mesh>& parts) {
     }
   }
   result.failed_unions = leftovers.size();
-  result.mesh = first < parts.size() ? fromSurfaceMesh(acc) : Mesh{};
+  result.mesh = first < parts.size() ? canonicalOrder(fromSurfaceMesh(acc)) : Mesh{};
   for (const Mesh& m : leftovers) result.mesh.append(m);
   result.ok = leftovers.empty() && meshIsClosed(result.mesh);
   return result;
