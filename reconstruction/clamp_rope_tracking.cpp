@@ -144,7 +144,6 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
   // Out of a clamp, the first start_check_factor radii are claimed only once the start is judged:
   // a face that another harness passes across (rather than its own harness leaving the bore) gives
   // a track whose first points are mostly that harness's, already claimed.
-  const bool judge_start = start_clamp >= 0;
   const double start_length = params_.start_check_factor * r;
   std::vector<std::pair<std::uint32_t, float>> pending;
   std::size_t pending_taken = 0;
@@ -154,16 +153,20 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
       residual_[q] = e;
     }
   };
-  auto settle_start = [&]() {  // true: the start is this clamp's own harness
-    if (!judge_start || pending.empty()) return true;
+  bool judging = start_clamp >= 0;
+  // Ends the judging: true when the start is this clamp's own harness (its points are claimed),
+  // false when the track rides another harness (marked so, nothing claimed).
+  auto settle_start = [&]() {
+    judging = false;
     const bool rides = 2 * pending_taken > pending.size() && track.end != RopeTrack::End::kTrack;
-    if (!rides) {
-      for (const auto& [q, e] : pending) claim_point(q, e);
+    if (rides) {
+      track.end = RopeTrack::End::kRides;
+      return false;
     }
+    for (const auto& [q, e] : pending) claim_point(q, e);
     pending.clear();
-    return !rides;
+    return true;
   };
-  bool judging = judge_start;
   std::vector<Neighbour> found;
   double gap = 0.0;
   bool started = false;
@@ -218,13 +221,7 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
     centre = next;
     track.centerline.push_back(centre);
     if (arrivedAt(clamps_, start_clamp, centre, previous, track)) break;
-    if (judging && track.length_m >= start_length) {
-      judging = false;
-      if (!settle_start()) {
-        track.end = RopeTrack::End::kRides;
-        return false;
-      }
-    }
+    if (judging && track.length_m >= start_length && !settle_start()) return false;
     // Running along the same earlier track for a few steps: the same harness (harnesses of
     // other radii that merely cross need longer, as simulated ones may pass through each other).
     const int along = runsAlong(tracks_, tracks_.size(), centre, dir, r);
@@ -240,10 +237,7 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
       }
     }
   }
-  if (judging && !settle_start()) {
-    track.end = RopeTrack::End::kRides;
-    return false;
-  }
+  if (judging && !settle_start()) return false;
   return started;
 }
 
@@ -259,8 +253,9 @@ void RopeTracker::trackFromClamps(const std::vector<double>& radii) {
       track.radius_m = radii[k];
       // Out of the bore the harness is coaxial with the clamp: the first centre stays near it.
       const bool started = grow(track, plane.point, plane.normal, int(k), 0.5 * radii[k]);
+      // Both faces may ride: the clamp is looked at once.
+      if (track.end == RopeTrack::End::kRides && (rode.empty() || rode.back() != k)) rode.push_back(k);
       // A surface whose harness is already traced ahead still tells which harness it holds.
-      if (track.end == RopeTrack::End::kRides) rode.push_back(k);
       if (started || track.end == RopeTrack::End::kTrack) tracks_.push_back(std::move(track));
     }
   }
