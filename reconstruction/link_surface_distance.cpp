@@ -77,7 +77,8 @@ void TriangleDistanceTree::build(std::int32_t node, std::int32_t first, std::int
   build(left + 1, first + half, count - half);
 }
 
-SurfaceNearest TriangleDistanceTree::nearest(const Eigen::Vector3d& p, double max_distance) const {
+SurfaceNearest TriangleDistanceTree::nearest(const Eigen::Vector3d& p, double max_distance,
+                                             std::int32_t only_tag) const {
   SurfaceNearest best;
   if (nodes_.empty() || !(max_distance >= 0.0)) return best;
   // Squared bound; a triangle at exactly max_distance is still found (<=).
@@ -100,6 +101,7 @@ SurfaceNearest TriangleDistanceTree::nearest(const Eigen::Vector3d& p, double ma
     if (n.count > 0) {
       for (std::int32_t i = n.first; i < n.first + n.count; ++i) {
         const std::int32_t t = order_[std::size_t(i)];
+        if (only_tag >= 0 && tags_[std::size_t(t)] != only_tag) continue;
         const Eigen::Vector3i& tri = triangles_[std::size_t(t)];
         const Eigen::Vector3d c =
             closestPointOnTriangle(p, vertices_[std::size_t(tri[0])],

@@ -27,9 +27,10 @@ class TriangleDistanceTree {
   TriangleDistanceTree(std::vector<Eigen::Vector3d> vertices,
                        std::vector<Eigen::Vector3i> triangles, std::vector<std::int32_t> tags);
 
-  // The nearest triangle within max_distance (inclusive); triangle == -1 if none.
-  SurfaceNearest nearest(const Eigen::Vector3d& p,
-                         double max_distance = std::numeric_limits<double>::infinity()) const;
+  // The nearest triangle within max_distance (inclusive); triangle == -1 if none. With
+  // only_tag >= 0, the nearest among the triangles of that tag (one link of the soup).
+  SurfaceNearest nearest(const Eigen::Vector3d& p, double max_distance = std::numeric_limits<double>::infinity(),
+                         std::int32_t only_tag = -1) const;
 
   std::size_t triangleCount() const { return triangles_.size(); }
 

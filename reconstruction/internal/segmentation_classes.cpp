@@ -53,8 +53,8 @@ std::int32_t linkOf(std::int32_t tag) { return tag % kSegmentationLinkStride; }
 // joints around its link. Planes are placed first, where each joint's axis meets the static
 // harness points of its two links.
 void refineStaticLinks(const PointCloud& cloud, const std::vector<std::size_t>& points, std::vector<std::int32_t>& tag,
-                       std::vector<JointCuttingPlane>& planes, const SegmentationParams& params,
-                       SegmentationDiagnostics& diag) {
+                       std::vector<JointCuttingPlane>& planes, const TriangleDistanceTree& tree,
+                       const SegmentationParams& params, SegmentationDiagnostics& diag) {
   std::map<std::int32_t, std::size_t> parent_plane;               // child link tag -> plane
   std::map<std::int32_t, std::vector<std::size_t>> child_planes;  // parent link tag -> planes
   for (std::size_t k = 0; k < planes.size(); ++k) {
@@ -76,24 +76,33 @@ void refineStaticLinks(const PointCloud& cloud, const std::vector<std::size_t>& 
     if (placeOnHarness(jp, near, params.joint_plane_radius_m)) ++diag.joint_planes_placed;
   }
   // Slicing: a point beyond its link's parent plane goes to the parent link, one beyond a child
-  // plane to that child.
+  // plane to that child, provided it could rest on that link: a harness point lies within one
+  // harness diameter of the surface it lies on. A plane through the axis of a link that wraps
+  // round its joint (a UR shoulder, a KUKA A3 housing) may otherwise run along the next link and
+  // slice off a pack lying on it well away from the joint.
   const double r2 = params.joint_plane_radius_m * params.joint_plane_radius_m;
+  const double reach = params.harness_diameter_max_m;
+  auto canRestOn = [&](const Eigen::Vector3d& p, std::int32_t link_tag) {
+    return tree.nearest(p, reach, link_tag).triangle >= 0;
+  };
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Eigen::Vector3d p = cloud.positions[points[k]].cast<double>();
     const std::int32_t t = tag[k];
     std::int32_t moved = t;
     if (const auto it = parent_plane.find(t); it != parent_plane.end()) {
       const JointCuttingPlane& jp = planes[it->second];
-      if (jp.placed && (p - jp.plane.point).squaredNorm() <= r2 && !jp.onChildSide(p)) {
-        moved = jp.robot * kSegmentationLinkStride + jp.parent_link;
+      const std::int32_t parent = jp.robot * kSegmentationLinkStride + jp.parent_link;
+      if (jp.placed && (p - jp.plane.point).squaredNorm() <= r2 && !jp.onChildSide(p) && canRestOn(p, parent)) {
+        moved = parent;
       }
     }
     if (moved == t) {
       if (const auto it = child_planes.find(t); it != child_planes.end()) {
         for (std::size_t pk : it->second) {
           const JointCuttingPlane& jp = planes[pk];
-          if (jp.placed && (p - jp.plane.point).squaredNorm() <= r2 && jp.onChildSide(p)) {
-            moved = jp.robot * kSegmentationLinkStride + jp.child_link;
+          const std::int32_t child = jp.robot * kSegmentationLinkStride + jp.child_link;
+          if (jp.placed && (p - jp.plane.point).squaredNorm() <= r2 && jp.onChildSide(p) && canRestOn(p, child)) {
+            moved = child;
             break;
           }
         }
@@ -320,7 +329,7 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
       static_component.push_back(std::int32_t(g));
     }
   }
-  refineStaticLinks(cloud, static_points, static_tag, result.joint_planes, params, result.diagnostics);
+  refineStaticLinks(cloud, static_points, static_tag, result.joint_planes, tree, params, result.diagnostics);
 
   // One static segment per (component, link); a piece too small to stand as a segment stays with
   // the component's largest link.

@@ -411,6 +411,36 @@ TEST(HarnessSegmentation, Kr210AtTrueState) {
   expectAccurate(c, r, "kr210");
 }
 
+// The UR10's shoulder link wraps round the shoulder-lift axis, so the joint cutting plane there
+// has no good bisector and runs nearly along the upper arm. Without the rule that a point moves
+// only to a link it could rest on, it sliced the far side of the upper-arm pack (offset 0.2 m from
+// the arm's axis) onto the shoulder: 60 % of the pack in a second segment.
+TEST(HarnessSegmentation, Ur10UpperArmPackBesideTheShoulderStaysOnTheUpperArm) {
+  const fs::path dir = test::scratchDir();
+  const Cell c = synthesize(test::sourceDir() / "scenarios/ur10/cell.yaml", dir);
+  const SegmentationResult r = segmentHarnesses(c.scan, c.robots, c.clamps);
+  for (std::size_t h = 0; h < c.harnesses.size(); ++h) {
+    const TruthHarness& th = c.harnesses[h];
+    ASSERT_EQ(th.kind, "static");
+    std::map<std::int32_t, std::size_t> in_segment;
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < c.truth.size(); ++i) {
+      if (c.truth.label[i] != 2 || c.truth.instance[i] != std::int32_t(h)) continue;
+      ++total;
+      if (r.label[i] == 2) ++in_segment[r.instance[i]];
+    }
+    ASSERT_GT(total, 500u) << th.name;
+    std::int32_t best = -1;
+    for (const auto& [id, n] : in_segment) {
+      if (best < 0 || n > in_segment[best]) best = id;
+    }
+    ASSERT_GE(best, 0) << th.name;
+    const HarnessSegment& s = r.segments.at(std::size_t(best));
+    EXPECT_EQ(c.models[0].links[std::size_t(s.link)].name, th.parent_links.at(0)) << th.name;
+    EXPECT_GE(double(in_segment[best]), 0.95 * double(total)) << th.name << ": " << in_segment[best] << " of " << total;
+  }
+}
+
 // The demo cell: the forearm tree leaves clamp c3 in a tight bend right beside the elbow loop
 // (the tracks out of c3's faces see only the elbow loop and are refused; the tree is found among
 // the free points around c3) and is lost where it rests on the static pack (the piece it leaves

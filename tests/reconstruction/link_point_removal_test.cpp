@@ -46,11 +46,12 @@ Eigen::VectorXd randomJoints(const RobotModel& robot, std::mt19937_64& rng) {
   return q;
 }
 
-// Oracle: every triangle, in index order, strict minimum.
-SurfaceNearest bruteForce(const PosedLinkSurfaces& s, const Eigen::Vector3d& p) {
+// Oracle: every triangle (of link only_tag when >= 0), in index order, strict minimum.
+SurfaceNearest bruteForce(const PosedLinkSurfaces& s, const Eigen::Vector3d& p, std::int32_t only_tag = -1) {
   SurfaceNearest best;
   double best2 = std::numeric_limits<double>::infinity();
   for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    if (only_tag >= 0 && s.triangle_link[t] != only_tag) continue;
     const Eigen::Vector3i& tri = s.triangles[t];
     const Eigen::Vector3d c =
         closestPointOnTriangle(p, s.vertices[std::size_t(tri[0])], s.vertices[std::size_t(tri[1])],
@@ -64,6 +65,11 @@ SurfaceNearest bruteForce(const PosedLinkSurfaces& s, const Eigen::Vector3d& p) 
   }
   best.distance = std::sqrt(best2);
   return best;
+}
+
+// The link of a random triangle: links with more surface are asked about more often.
+std::int32_t linkOfRandomTriangle(const PosedLinkSurfaces& s, std::mt19937_64& rng) {
+  return s.triangle_link[std::size_t(rng() % s.triangle_link.size())];
 }
 
 void checkAgainstBruteForce(const std::string& name, std::uint64_t seed) {
@@ -98,6 +104,14 @@ void checkAgainstBruteForce(const std::string& name, std::uint64_t seed) {
       EXPECT_EQ(got.triangle, oracle.triangle) << name << " point " << i;
       EXPECT_EQ(got.tag, oracle.tag);
       EXPECT_NEAR((got.point - p).norm(), got.distance, 1e-12);
+      // One link alone (segmentation asks whether a point could rest on a given link).
+      const std::int32_t link = linkOfRandomTriangle(surfaces, rng);
+      const SurfaceNearest one = tree.nearest(p, std::numeric_limits<double>::infinity(), link);
+      const SurfaceNearest one_oracle = bruteForce(surfaces, p, link);
+      ASSERT_NEAR(one.distance, one_oracle.distance, 1e-9) << name << " point " << i << " link " << link;
+      EXPECT_EQ(one.triangle, one_oracle.triangle);
+      EXPECT_EQ(one.tag, link);
+      EXPECT_EQ(tree.nearest(p, 0.5 * one_oracle.distance, link).triangle, -1);
       cloud.positions.push_back(p.cast<float>());
     }
     // The cloud interface at the same state: float distances of the float points, the 3 cm rule.
