@@ -115,6 +115,47 @@ Eigen::MatrixXd withoutBaseTrade(const RobotModel& robot, const Eigen::Isometry3
   return Q.rightCols(n - 1);
 }
 
+// A spherical wrist (three revolute axes through one point, the middle one square to the other
+// two) puts its flange in every pose twice: (q4, q5, q6) and (q4 +- pi, -q5, q6 +- pi). The two
+// differ only in how the wrist housings are turned, which a blunt coarse score and a partly
+// hidden wrist may not tell apart, and no single-joint sweep reaches one from the other. The flips
+// of q within the limits that leave the link after the three joints exactly where it was.
+std::vector<Eigen::VectorXd> wristFlips(const RobotModel& robot, const Eigen::Isometry3d& T, const Eigen::VectorXd& q) {
+  std::vector<Eigen::VectorXd> out;
+  const auto revolute = [&](int j) {
+    const JointType t = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])].type;
+    return t == JointType::kRevolute || t == JointType::kContinuous;
+  };
+  const auto within = [&](int j, double v) {
+    const JointLimits& lim = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])].limits;
+    return !(v < lim.lower) && !(v > lim.upper);  // a continuous joint's limits are infinite
+  };
+  const std::vector<Eigen::Isometry3d> links = forwardKinematics(robot, T, q);
+  for (int j = 0; j + 2 < robot.dof(); ++j) {
+    if (!revolute(j) || !revolute(j + 1) || !revolute(j + 2)) continue;
+    const std::size_t after = std::size_t(robot.joints[std::size_t(robot.actuated_joints[std::size_t(j + 2)])].child_link);
+    for (const double a : {M_PI, -M_PI}) {
+      bool found = false;
+      for (const double c : {M_PI, -M_PI}) {
+        Eigen::VectorXd q2 = q;
+        q2[j] += a;
+        q2[j + 1] = -q2[j + 1];
+        q2[j + 2] += c;
+        if (!within(j, q2[j]) || !within(j + 1, q2[j + 1]) || !within(j + 2, q2[j + 2])) continue;
+        const Eigen::Isometry3d moved = forwardKinematics(robot, T, q2)[after];
+        const bool same = (moved.translation() - links[after].translation()).norm() < 1e-9 &&
+                          (moved.linear() - links[after].linear()).norm() < 1e-9;
+        if (!same) continue;
+        out.push_back(q2);
+        found = true;
+        break;
+      }
+      if (found) break;
+    }
+  }
+  return out;
+}
+
 // One pass of the chain: Kawasaki's sequential stages (base, then joint by joint on the links it
 // carries), then all parameters together.
 RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement& refinement,
@@ -204,6 +245,17 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
       }
     }
     if (!accepted) break;
+  }
+  for (const Eigen::VectorXd& q2 : wristFlips(robot, all.T_world_base, all.q)) {
+    if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, all.T_world_base, q2);
+    RefinementResult again = refinement.refine(all.T_world_base, q2, final_basis,
+                                               std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
+    iterations += again.iterations;
+    if (again.converged && again.cost < all.cost) {
+      const int kept = all.iterations;
+      all = std::move(again);
+      all.iterations += kept;
+    }
   }
   all.iterations += iterations;
   return all;

@@ -156,7 +156,8 @@ std::vector<BasePose> searchBase(const PoseScore& base_only, const PoseScore& wi
     evaluations += seeds.size() * first_cost;
     seeds.insert(seeds.end(), more.begin(), more.end());
   }
-  seeds = distinctBest(seeds, 4, 2.0 * step, 2.0 * ystep);
+  const std::size_t handed = std::size_t(std::max(1, prm.base_candidates));
+  seeds = distinctBest(seeds, handed, 2.0 * step, 2.0 * ystep);
   // Hill climbing on the 80 neighbours at half, then a quarter of the grid step.
   for (BasePose& s : seeds) {
     for (double f : {0.5, 0.25}) {
@@ -181,7 +182,7 @@ std::vector<BasePose> searchBase(const PoseScore& base_only, const PoseScore& wi
       }
     }
   }
-  return distinctBest(seeds, std::size_t(std::max(1, prm.base_candidates)), 0.05, 5.0 * kDeg);
+  return distinctBest(seeds, handed, 0.05, 5.0 * kDeg);
 }
 
 struct Beam {

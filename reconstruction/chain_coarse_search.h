@@ -32,7 +32,10 @@ struct CoarseSearchParams {
   double base_yaw_range_deg = 35.0;
   double base_xy_step_m = 0.04;  // first grid; refined by hill climbing down to a quarter of it
   double base_yaw_step_deg = 4.0;
-  int base_candidates = 3;        // distinct base poses handed to the joint search
+  // Distinct base poses climbed and handed to the joint search. A base the scan hardly sees (behind
+  // a fence, on a pedestal) scores poorly on its own and its true pose may rank only 7th; the
+  // chain it carries then decides (demo_occluded: 3 put the fit 0.7 m off, 8 finds the truth).
+  int base_candidates = 8;
   double joint_step_deg = 2.0;    // sweep step of every revolute joint (prismatic: joint_step_m)
   double joint_step_m = 0.005;
   // Each joint angle is ranked with the best placement of the next joint's links over a sweep at

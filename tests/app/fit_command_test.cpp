@@ -126,6 +126,31 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
   EXPECT_LE(hidden.size(), 1u) << hidden.dump();
 }
 
+// The demo robot seen from one station behind a fence and a pillar (5 mm noise). Its base says
+// little on its own, so the true base pose ranks low among the base poses and only the chain it
+// carries tells (3 base candidates put the fit 0.7 m off); and its wrist, half hidden, scores the
+// flipped solution (a4 + 180, -a5, a6 + 180) best in the coarse search, which no single-joint
+// sweep leaves. The base yaw trades against a1 (a base hidden behind the fence), which the fit
+// reports; every other joint is measured.
+TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseAndWrist) {
+  const fs::path dir = test::scratchDir();
+  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/demo_occluded/cell.yaml").string() +
+                                    " --out " + (dir / "synth").string(), dir);
+  ASSERT_EQ(synth.status, 0) << synth.err;
+  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
+                                   " --json " + (dir / "eval.json").string(), dir);
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  const auto per_joint = e.at("joint_error_deg").at("per_joint");
+  for (const char* j : {"joint_a2", "joint_a3", "joint_a4", "joint_a5", "joint_a6"}) {
+    ASSERT_TRUE(per_joint.contains(j)) << j << " reported unobservable: " << e.dump();
+    EXPECT_LE(std::abs(per_joint.at(j).get<double>()), 0.3) << j;
+  }
+}
+
 void expectBadInput(const TwinRun& r, const std::string& pattern, const fs::path& out) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(std::regex_search(r.err, std::regex(pattern))) << r.err;

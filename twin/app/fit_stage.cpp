@@ -31,7 +31,7 @@ int positiveInt(const StageParams& s, std::string_view key, int fallback) {
 FitStageParams readFitStageParams(const CellConfig& cell) {
   const StageParams s = cell.stage("fit");
   s.checkKnownKeys({"base_search_xy_m", "base_search_z_m", "base_search_yaw_deg", "joint_step_deg", "beam_width",
-                    "minima_per_joint", "refined_candidates", "max_iterations_per_level", "fine_voxel_m",
+                    "base_candidates", "minima_per_joint", "refined_candidates", "max_iterations_per_level", "fine_voxel_m",
                     "kernel_scale_min_m", "min_joint_observability", "link_distance_m"});
   FitStageParams p;
   ArticulatedFitParams& f = p.fit;
@@ -42,6 +42,7 @@ FitStageParams readFitStageParams(const CellConfig& cell) {
     if (s.getDouble(k, 0.0) < 0.0) throw s.error(k, "a number >= 0", std::to_string(s.getDouble(k, 0.0)));
   f.coarse.joint_step_deg = positive(s, "joint_step_deg", f.coarse.joint_step_deg);
   f.coarse.beam_width = positiveInt(s, "beam_width", f.coarse.beam_width);
+  f.coarse.base_candidates = positiveInt(s, "base_candidates", f.coarse.base_candidates);
   f.coarse.minima_per_joint = positiveInt(s, "minima_per_joint", f.coarse.minima_per_joint);
   f.refined_candidates = positiveInt(s, "refined_candidates", f.refined_candidates);
   f.refinement.max_iterations_per_level = positiveInt(s, "max_iterations_per_level", f.refinement.max_iterations_per_level);
