@@ -84,11 +84,24 @@ bool resolveBaseYaw(const RobotModel& robot, const LinkSurfaceSamples& samples, 
       best_d = d;
     }
   }
-  // The yaw is seen when the best turn beats every turn 5 degrees or more away by 5 %: a dip, not
-  // a slope across a base the scan hardly shows.
+  // The yaw is seen when the best turn beats every turn 5 degrees or more away by a clear margin: a
+  // dip, not a slope across a base the scan hardly shows. The margin is 5 % of the best score, or,
+  // for a best turn at least 5 degrees inside the sweep, 8 times the profile's own noise (from the
+  // differences of neighbouring turns): a base mostly hidden behind a fence scores its hidden
+  // samples alike at every turn, which dilutes a clear dip below 5 % of the score.
+  const double far = 5.0 * M_PI / 180.0;
+  std::vector<double> steps;
+  for (std::size_t k = 1; k < profile.size(); ++k) steps.push_back(std::abs(profile[k].second - profile[k - 1].second));
+  double noise = 0.0;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + long(steps.size() / 2), steps.end());
+    noise = 1.4826 * steps[steps.size() / 2] / std::sqrt(2.0);  // one score's sigma from a difference's MAD
+  }
+  const bool inside = profile.size() > 1 && best_d - profile.front().first >= far && profile.back().first - best_d >= far;
+  const double margin = inside ? std::min(0.05 * best, 8.0 * noise) : 0.05 * best;
   ambiguous = false;
   for (const auto& [d, s] : profile)
-    if (std::abs(d - best_d) >= 5.0 * M_PI / 180.0 && s < 1.05 * best) ambiguous = true;
+    if (std::abs(d - best_d) >= far && s < best + margin) ambiguous = true;
   if (ambiguous || best_d == 0.0) return false;
   T = turned(best_d);
   q[0] -= best_d;

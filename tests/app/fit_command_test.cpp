@@ -130,9 +130,10 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
 // little on its own, so the true base pose ranks low among the base poses and only the chain it
 // carries tells (3 base candidates put the fit 0.7 m off); and its wrist, half hidden, scores the
 // flipped solution (a4 + 180, -a5, a6 + 180) best in the coarse search, which no single-joint
-// sweep leaves. The base yaw trades against a1 (a base hidden behind the fence), which the fit
-// reports; every other joint is measured.
-TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseAndWrist) {
+// sweep leaves. The base, mostly behind the fence, scores its hidden samples alike at every yaw,
+// so its yaw dip is below 5 % of the score, yet ten times the profile's noise: the yaw is measured,
+// not traded against a1. The acceptance holds on every joint.
+TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseYawAndWrist) {
   const fs::path dir = test::scratchDir();
   const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/demo_occluded/cell.yaml").string() +
                                     " --out " + (dir / "synth").string(), dir);
@@ -144,11 +145,35 @@ TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseAndWrist) {
   ASSERT_EQ(eval.status, 0) << eval.err;
   const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
   EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
   const auto per_joint = e.at("joint_error_deg").at("per_joint");
-  for (const char* j : {"joint_a2", "joint_a3", "joint_a4", "joint_a5", "joint_a6"}) {
+  for (const char* j : {"joint_a1", "joint_a2", "joint_a3", "joint_a4", "joint_a5", "joint_a6"}) {
     ASSERT_TRUE(per_joint.contains(j)) << j << " reported unobservable: " << e.dump();
     EXPECT_LE(std::abs(per_joint.at(j).get<double>()), 0.3) << j;
   }
+  EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
+}
+
+// The UR10 stands on a round base: its yaw and the shoulder pan trade against each other, and no
+// dip in the yaw profile tells them apart (its best turn lies at the end of the sweep). The fit
+// reports both as not measured, and the arm above them is still right.
+TEST(FitCommand, Ur10RoundBaseReportsItsYawTradedAgainstThePan) {
+  const fs::path dir = test::scratchDir();
+  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/ur10/cell.yaml").string() + " --out " +
+                                    (dir / "synth").string(), dir);
+  ASSERT_EQ(synth.status, 0) << synth.err;
+  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
+                                   " --json " + (dir / "eval.json").string(), dir);
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
+  EXPECT_FALSE(f.at("base_yaw_observable").get<bool>());
+  const auto hidden = f.at("unobservable_joints");
+  EXPECT_EQ(std::count(hidden.begin(), hidden.end(), "shoulder_pan_joint"), 1) << hidden.dump();
+  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
 }
 
 void expectBadInput(const TwinRun& r, const std::string& pattern, const fs::path& out) {
