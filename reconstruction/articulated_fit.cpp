@@ -229,6 +229,18 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
   // once more at the refined state: each joint swept again over its range with the others held,
   // and when one lands in another basin, the whole chain is refined again from there; the lower
   // robust cost at the final trim wins.
+  // The whole chain refined again from other joint values q2; kept when its robust cost is lower.
+  const auto refineFrom = [&](const Eigen::VectorXd& q2) {
+    if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, all.T_world_base, q2);
+    RefinementResult again = refinement.refine(all.T_world_base, q2, final_basis,
+                                               std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
+    iterations += again.iterations;
+    if (!(again.converged && again.cost < all.cost)) return false;
+    const int kept = all.iterations;
+    all = std::move(again);
+    all.iterations += kept;
+    return true;
+  };
   for (int pass = 0; pass < prm.resweep_passes && robot.dof() > 0; ++pass) {
     bool accepted = false;
     for (int j = 0; j < robot.dof(); ++j) {
@@ -246,30 +258,11 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
       // The coarse score is blunt: the move stands only when the fine robust cost agrees.
       Eigen::VectorXd q2 = all.q;
       q2[j] = v;
-      if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, all.T_world_base, q2);
-      RefinementResult again = refinement.refine(all.T_world_base, q2, final_basis,
-                                                 std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
-      iterations += again.iterations;
-      if (again.converged && again.cost < all.cost) {
-        const int kept = all.iterations;
-        all = std::move(again);
-        all.iterations += kept;
-        accepted = true;
-      }
+      accepted = refineFrom(q2) || accepted;
     }
     if (!accepted) break;
   }
-  for (const Eigen::VectorXd& q2 : wristFlips(robot, all.T_world_base, all.q)) {
-    if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, all.T_world_base, q2);
-    RefinementResult again = refinement.refine(all.T_world_base, q2, final_basis,
-                                               std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
-    iterations += again.iterations;
-    if (again.converged && again.cost < all.cost) {
-      const int kept = all.iterations;
-      all = std::move(again);
-      all.iterations += kept;
-    }
-  }
+  for (const Eigen::VectorXd& q2 : wristFlips(robot, all.T_world_base, all.q)) refineFrom(q2);
   all.iterations += iterations;
   return all;
 }

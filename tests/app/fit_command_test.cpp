@@ -103,12 +103,10 @@ TEST(FitCommand, AnotherStateAndTheOppositeOffset) {
   expectAcceptance(s);
 }
 
-// A real robot model (../shared/assets) with static packs, two stations: the acceptance figures on
-// the joints the fit calls observable, and the bare flange (no tool in this cell) reported, not
-// guessed.
-TEST(FitCommand, KukaKr210FromItsRoughPose) {
-  const fs::path dir = test::scratchDir();
-  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/kr210/cell.yaml").string() + " --out " +
+// `twin synth` of scenarios/<name>, `twin fit` of its cell into dir/run, `twin eval` into
+// dir/eval.json.
+void synthFitEval(const std::string& name, const fs::path& dir) {
+  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios" / name / "cell.yaml").string() + " --out " +
                                     (dir / "synth").string(), dir);
   ASSERT_EQ(synth.status, 0) << synth.err;
   const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
@@ -116,6 +114,14 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
   const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
                                    " --json " + (dir / "eval.json").string(), dir);
   ASSERT_EQ(eval.status, 0) << eval.err;
+}
+
+// A real robot model (../shared/assets) with static packs, two stations: the acceptance figures on
+// the joints the fit calls observable, and the bare flange (no tool in this cell) reported, not
+// guessed.
+TEST(FitCommand, KukaKr210FromItsRoughPose) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(synthFitEval("kr210", dir));
   const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
   EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
   EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
@@ -135,14 +141,7 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
 // not traded against a1. The acceptance holds on every joint.
 TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseYawAndWrist) {
   const fs::path dir = test::scratchDir();
-  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/demo_occluded/cell.yaml").string() +
-                                    " --out " + (dir / "synth").string(), dir);
-  ASSERT_EQ(synth.status, 0) << synth.err;
-  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
-  ASSERT_EQ(fit.status, 0) << fit.err;
-  const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
-                                   " --json " + (dir / "eval.json").string(), dir);
-  ASSERT_EQ(eval.status, 0) << eval.err;
+  ASSERT_NO_FATAL_FAILURE(synthFitEval("demo_occluded", dir));
   const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
   EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
   EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
@@ -159,14 +158,7 @@ TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseYawAndWrist) {
 // reports both as not measured, and the arm above them is still right.
 TEST(FitCommand, Ur10RoundBaseReportsItsYawTradedAgainstThePan) {
   const fs::path dir = test::scratchDir();
-  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios/ur10/cell.yaml").string() + " --out " +
-                                    (dir / "synth").string(), dir);
-  ASSERT_EQ(synth.status, 0) << synth.err;
-  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
-  ASSERT_EQ(fit.status, 0) << fit.err;
-  const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
-                                   " --json " + (dir / "eval.json").string(), dir);
-  ASSERT_EQ(eval.status, 0) << eval.err;
+  ASSERT_NO_FATAL_FAILURE(synthFitEval("ur10", dir));
   const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
   EXPECT_FALSE(f.at("base_yaw_observable").get<bool>());
   const auto hidden = f.at("unobservable_joints");
