@@ -78,7 +78,7 @@ void refineStaticLinks(const PointCloud& cloud, const std::vector<std::size_t>& 
   // Slicing: a point beyond its link's parent plane goes to the parent link, one beyond a child
   // plane to that child, provided it could rest on that link: a harness point lies within one
   // harness diameter of the surface it lies on. A plane through the axis of a link that wraps
-  // round its joint (a UR shoulder, a KUKA A3 housing) may otherwise run along the next link and
+  // round its joint (the UR10 shoulder: folding cosine 0.17) may otherwise run along the next link and
   // slice off a pack lying on it well away from the joint.
   const double r2 = params.joint_plane_radius_m * params.joint_plane_radius_m;
   const double reach = params.harness_diameter_max_m;
