@@ -4,6 +4,7 @@
 #include <chrono>
 #include <Eigen/QR>
 #include <cmath>
+#include <utility>
 
 #include "reconstruction/internal/chain_model.h"
 #include "reconstruction/link_surface_samples.h"
@@ -147,23 +148,19 @@ std::vector<Eigen::VectorXd> wristFlips(const RobotModel& robot, const Eigen::Is
   for (int j = 0; j + 2 < robot.dof(); ++j) {
     if (!revolute(j) || !revolute(j + 1) || !revolute(j + 2)) continue;
     const std::size_t after = std::size_t(robot.joints[std::size_t(robot.actuated_joints[std::size_t(j + 2)])].child_link);
-    for (const double a : {M_PI, -M_PI}) {
-      bool found = false;
-      for (const double c : {M_PI, -M_PI}) {
-        Eigen::VectorXd q2 = q;
-        q2[j] += a;
-        q2[j + 1] = -q2[j + 1];
-        q2[j + 2] += c;
-        if (!within(j, q2[j]) || !within(j + 1, q2[j + 1]) || !within(j + 2, q2[j + 2])) continue;
-        const Eigen::Isometry3d moved = forwardKinematics(robot, T, q2)[after];
-        const bool same = (moved.translation() - links[after].translation()).norm() < 1e-9 &&
-                          (moved.linear() - links[after].linear()).norm() < 1e-9;
-        if (!same) continue;
+    // The first of the four turn signs that keeps both turned joints within their limits.
+    for (const auto& [a, c] : {std::pair{M_PI, M_PI}, {M_PI, -M_PI}, {-M_PI, M_PI}, {-M_PI, -M_PI}}) {
+      Eigen::VectorXd q2 = q;
+      q2[j] += a;
+      q2[j + 1] = -q2[j + 1];
+      q2[j + 2] += c;
+      if (!within(j, q2[j]) || !within(j + 1, q2[j + 1]) || !within(j + 2, q2[j + 2])) continue;
+      const Eigen::Isometry3d moved = forwardKinematics(robot, T, q2)[after];
+      if ((moved.translation() - links[after].translation()).norm() < 1e-9 &&
+          (moved.linear() - links[after].linear()).norm() < 1e-9) {
         out.push_back(q2);
-        found = true;
-        break;
       }
-      if (found) break;
+      break;  // the other signs give the same wrist, turned by a full turn
     }
   }
   return out;
