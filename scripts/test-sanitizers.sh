@@ -9,7 +9,7 @@
 # slower than in Release instead of about 11 times, which keeps the whole suite within CI's time.
 #
 # Which tests (TWIN_SANITIZER_TESTS):
-#   all (default, CI): the whole ctest suite.
+#   all (default, CI): the whole ctest suite but the repeats below.
 #   readers: only the tests that feed our readers bad and good input, for a quick local run: every
 #     twin/core test (labels core), the fuzz corpus replays (fuzz), and the end-to-end bad-input
 #     tests of the `twin` command (the bad-input table, cli and synth bad input). Only their targets
@@ -59,10 +59,19 @@ if [ -x /usr/lib/llvm-14/bin/llvm-symbolizer ]; then
   export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
 fi
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+# Repeats, left out of the sanitizer run (they still run in every Release `scripts/test.sh`): each
+# runs, at full scan size, only code that another test runs under the sanitizers, and together they
+# took 20 of the 62 CPU minutes of the sanitizer suite (CI at 8d9677a), which put CI at 77 of its
+# 90 minutes. The byte comparison with 1 and 2 threads (build and check twice each) is about output
+# bytes, not memory: `BuildCommand.SmallDemoCellGivesACompleteTwin` and the check tests run the same
+# build and check once. Two demo-robot fits from other rough poses and states run the code of
+# `FitCommand.DemoBehindAFenceFromOneStationFindsBaseYawAndWrist` (which adds the occlusion and the
+# yaw and wrist resolution) with other numbers.
+repeats='^(PipelineDeterminism\.BuildAndCheckSameBytesWithOneAndTwoThreads|FitCommand\.AnotherStateAndTheOppositeOffset|FitCommand\.DemoRobotFromRoughPoseOffByPointThreeMetresAndThirtyDegrees)$'
 status=0
 run_ctest() { ctest --test-dir "$build_dir" --output-on-failure --parallel "$jobs" --timeout 1800 "$@" || status=$?; }
 if [ "$scope" = all ]; then
-  run_ctest
+  run_ctest -E "$repeats"
 else
   run_ctest -L '^(core|fuzz)$'
   run_ctest -R '^(Cases/BadInputTable\.|BadInputCompanions\.|BadInputTableSize\.|DegenerateClouds\.|CliBadInput\.|SynthBadInput\.)'
