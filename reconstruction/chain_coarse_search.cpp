@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "reconstruction/internal/chain_model.h"
+#include "reconstruction/internal/score_curve_minima.h"
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
 
@@ -239,39 +240,6 @@ std::vector<double> lookaheadSweep(const RobotModel& robot, int qi, const std::o
                     q_guess ? std::optional<double>((*q_guess)[qi + 1]) : std::nullopt, lp, circular);
 }
 
-// Local minima of a score curve, best first, at least `separation` samples apart; a flat curve gives
-// evenly spaced samples instead.
-std::vector<std::size_t> pickAngles(const std::vector<double>& s, bool circular, int count, int separation,
-                                    double flat_range, bool& flat) {
-  const auto [mn, mx] = std::minmax_element(s.begin(), s.end());
-  flat = (*mx - *mn) < flat_range;
-  std::vector<std::size_t> out;
-  const std::size_t n = s.size();
-  if (flat) {
-    const std::size_t every = std::max<std::size_t>(1, n / 24);
-    for (std::size_t i = 0; i < n; i += every) out.push_back(i);
-    return out;
-  }
-  std::vector<std::size_t> minima;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool has_l = circular || i > 0, has_r = circular || i + 1 < n;
-    const double l = has_l ? s[(i + n - 1) % n] : 1e300, r = has_r ? s[(i + 1) % n] : 1e300;
-    if (s[i] <= l && s[i] <= r) minima.push_back(i);
-  }
-  std::stable_sort(minima.begin(), minima.end(), [&](std::size_t a, std::size_t b) { return s[a] < s[b]; });
-  for (std::size_t m : minima) {
-    if (int(out.size()) >= count) break;
-    bool ok = true;
-    for (std::size_t o : out) {
-      std::size_t d = m > o ? m - o : o - m;
-      if (circular) d = std::min(d, n - d);
-      ok = ok && int(d) >= separation;
-    }
-    if (ok) out.push_back(m);
-  }
-  return out;
-}
-
 }  // namespace
 
 CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceSamples& samples,
@@ -358,11 +326,16 @@ CoarseSearchResult coarseChainSearch(const RobotModel& robot, const LinkSurfaceS
       std::vector<double> ranked(sweep.size());
       for (std::size_t i = 0; i < sweep.size(); ++i) ranked[i] = curve[i] + ahead[i];
       bool flat = false;
-      const std::vector<std::size_t> picks = pickAngles(ranked, circular, std::max(2, prm.minima_per_joint),
+      const std::vector<std::size_t> picks = fit::pickAngles(ranked, circular, std::max(2, prm.minima_per_joint),
                                                         int(std::lround(separation / step)), prm.flat_score_range, flat);
       double margin = 1.0;
-      if (flat) margin = 0.0;
-      else if (picks.size() >= 2) margin = ranked[picks[1]] - ranked[picks[0]];
+      if (flat) {
+        margin = 0.0;
+      } else if (!picks.empty()) {
+        const std::size_t other = fit::otherBasin(ranked, circular, picks[0], int(std::lround(separation / step)),
+                                             prm.basin_barrier_fraction);
+        if (other != std::size_t(-1)) margin = ranked[other] - ranked[picks[0]];
+      }
       for (std::size_t k = 0; k < picks.size() && (flat || int(k) < prm.minima_per_joint); ++k) {
         const std::size_t i = picks[k];
         Beam b = beam;
@@ -433,8 +406,11 @@ double resweepJoint(const RobotModel& robot, const LinkSurfaceSamples& samples, 
     const double separation = joint.type == JointType::kPrismatic ? 4.0 * prm.joint_step_m : prm.minima_separation_deg * kDeg;
     bool flat = false;
     const std::vector<std::size_t> picks =
-        pickAngles(curve, circular, 2, int(std::lround(separation / step)), prm.flat_score_range, flat);
-    *margin = flat ? 0.0 : picks.size() >= 2 ? curve[picks[1]] - std::min(curve[picks[0]], ranked[0]) : 1.0;
+        fit::pickAngles(curve, circular, 2, int(std::lround(separation / step)), prm.flat_score_range, flat);
+    const std::size_t other = picks.empty() ? std::size_t(-1)
+                                            : fit::otherBasin(curve, circular, picks[0], int(std::lround(separation / step)),
+                                                         prm.basin_barrier_fraction);
+    *margin = flat ? 0.0 : other != std::size_t(-1) ? curve[other] - std::min(curve[picks[0]], ranked[0]) : 1.0;
   }
   Eigen::VectorXd out = q;
   out[qi] = sweep[best];

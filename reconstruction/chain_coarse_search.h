@@ -53,6 +53,10 @@ struct CoarseSearchParams {
   // A score curve whose range is below this is flat (a link symmetric about its axis): the beam
   // then keeps evenly spaced angles instead of noise minima, and the joint is reported ambiguous.
   double flat_score_range = 0.01;
+  // A second minimum is another basin, and its score the joint's margin, only when the curve climbs
+  // between the two by this fraction of the best minimum's depth below the curve's median (the
+  // ripple on the floor of one broad basin is not an alternative answer).
+  double basin_barrier_fraction = 0.1;
   // Cost of a station-facing sample that every station facing it saw past (station_occlusion.h):
   // less than a missing one (1), which would make a hidden link's true pose the worst, and more
   // than 0, which would make hiding a link behind scanned surface the best.

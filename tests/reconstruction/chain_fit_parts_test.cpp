@@ -1,14 +1,18 @@
 // The building blocks of the articulated fit against independent oracles: the residual rows of the
 // posed chain against central differences through forwardKinematics, the distance field against
 // brute force over the occupied voxels, voxel thinning against a direct count, the k-d tree against
-// a linear scan, the station occlusion map against a plane seen from a known station.
+// a linear scan, the station occlusion map against a plane seen from a known station, the other
+// basin of a score curve against a flood fill.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <algorithm>
 #include <random>
 #include <set>
 
 #include "reconstruction/internal/chain_model.h"
+#include "reconstruction/internal/score_curve_minima.h"
 #include "reconstruction/point_kd_tree.h"
 #include "reconstruction/scan_distance_field.h"
 #include "reconstruction/station_occlusion.h"
@@ -183,6 +187,104 @@ TEST(PointKdTree, NearestEqualsLinearScan) {
     const PointNearest limited = tree.nearest(q, 0.5 * best);
     EXPECT_EQ(limited.index, -1);
   }
+}
+
+// Oracle for otherBasin: m lies in another basin than `best` when the samples below s[m] + rise
+// that a flood fill reaches from `best` (stepping to neighbours, round the end when circular) do
+// not include m; of those minima far enough away, the lowest (the first on ties).
+std::size_t otherBasinByFloodFill(const std::vector<double>& s, bool circular, std::size_t best, int separation,
+                                  double fraction) {
+  const std::size_t n = s.size();
+  std::vector<double> sorted = s;
+  std::sort(sorted.begin(), sorted.end());
+  const double rise = fraction * std::max(0.0, sorted[n / 2] - s[best]);
+  std::size_t out = std::size_t(-1);
+  for (std::size_t m = 0; m < n; ++m) {
+    const double l = circular || m > 0 ? s[(m + n - 1) % n] : 1e300, r = circular || m + 1 < n ? s[(m + 1) % n] : 1e300;
+    if (!(s[m] <= l && s[m] <= r)) continue;
+    const std::size_t d = circular ? std::min(m > best ? m - best : best - m, n - (m > best ? m - best : best - m))
+                                   : (m > best ? m - best : best - m);
+    if (int(d) < separation) continue;
+    std::vector<char> seen(n, 0);
+    std::vector<std::size_t> todo{best};
+    seen[best] = 1;
+    while (!todo.empty()) {
+      const std::size_t i = todo.back();
+      todo.pop_back();
+      for (const long step : {-1L, 1L}) {
+        const long j = long(i) + step;
+        if (!circular && (j < 0 || j >= long(n))) continue;
+        const std::size_t k = std::size_t((j + long(n)) % long(n));
+        if (!seen[k] && s[k] < s[m] + rise) {
+          seen[k] = 1;
+          todo.push_back(k);
+        }
+      }
+    }
+    if (seen[m]) continue;
+    if (out == std::size_t(-1) || s[m] < s[out]) out = m;
+  }
+  return out;
+}
+
+std::vector<double> basinCurve(std::size_t n, const std::vector<std::array<double, 3>>& dips, double ripple) {
+  std::vector<double> s(n, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto& [centre, depth, width] : dips) s[i] -= depth * std::exp(-std::pow((double(i) - centre) / width, 2));
+    s[i] += ripple * std::cos(2.0 * M_PI * double(i) / 4.0);
+  }
+  return s;
+}
+
+std::size_t lowest(const std::vector<double>& s) { return std::size_t(std::min_element(s.begin(), s.end()) - s.begin()); }
+
+// The forearm roll of the FANUC M-10iA: one broad basin whose floor ripples (minima 4 steps apart,
+// 8 degrees at 2-degree steps) is one answer; a second dip behind a barrier is another basin.
+TEST(ScoreCurveMinima, RippleOnOneBasinFloorIsNoOtherBasinASecondDipIs) {
+  const std::vector<double> one = basinCurve(180, {{90.0, 0.8, 30.0}}, 0.01);
+  EXPECT_EQ(fit::otherBasin(one, true, lowest(one), 4, 0.1), std::size_t(-1));
+  const std::vector<double> two = basinCurve(180, {{90.0, 0.8, 30.0}, {20.0, 0.7, 5.0}}, 0.01);
+  const std::size_t other = fit::otherBasin(two, true, lowest(two), 4, 0.1);
+  ASSERT_NE(other, std::size_t(-1));
+  EXPECT_NEAR(double(other), 20.0, 2.0);
+  // Without the barrier test every ripple minimum 8 degrees away would be the "second basin".
+  bool flat = false;
+  const std::vector<std::size_t> picks = fit::pickAngles(one, true, 2, 4, 0.01, flat);
+  ASSERT_EQ(picks.size(), 2u);
+  EXPECT_LT(one[picks[1]] - one[picks[0]], 0.03);
+}
+
+// Two dips joined across the ends of the sweep: one basin when the sweep is a full turn, two when
+// it is a range with ends.
+TEST(ScoreCurveMinima, TheWayRoundTheEndsCountsOnlyOnACircularSweep) {
+  const std::vector<double> s = basinCurve(120, {{2.0, 0.8, 10.0}, {118.0, 0.75, 10.0}}, 0.0);
+  EXPECT_EQ(fit::otherBasin(s, true, lowest(s), 4, 0.1), std::size_t(-1));
+  const std::size_t other = fit::otherBasin(s, false, lowest(s), 4, 0.1);
+  ASSERT_NE(other, std::size_t(-1));
+  EXPECT_GE(other, 110u);
+}
+
+TEST(ScoreCurveMinima, OtherBasinEqualsAFloodFillOnRandomCurves) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int found = 0, none = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::size_t n = 20 + std::size_t(u(rng) * 200);
+    std::vector<std::array<double, 3>> dips;
+    for (int k = 0, m = 1 + int(u(rng) * 4); k < m; ++k) dips.push_back({u(rng) * double(n), u(rng), 1.0 + 8.0 * u(rng)});
+    std::vector<double> s = basinCurve(n, dips, 0.0);
+    for (double& v : s) v += 0.03 * u(rng);
+    const bool circular = trial % 2 == 0;
+    const int separation = 1 + int(u(rng) * 6);
+    const double fraction = 0.3 * u(rng);
+    const std::size_t best = lowest(s);
+    const std::size_t want = otherBasinByFloodFill(s, circular, best, separation, fraction);
+    EXPECT_EQ(fit::otherBasin(s, circular, best, separation, fraction), want) << "trial " << trial;
+    (want == std::size_t(-1) ? none : found)++;
+  }
+  // Both answers occur, so the comparison means something.
+  EXPECT_GT(found, 50);
+  EXPECT_GT(none, 20);
 }
 
 }  // namespace
