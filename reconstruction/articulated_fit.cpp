@@ -392,6 +392,44 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     return out;
   }
 
+  // 4b. Polish at full density. The refinement thins the scan to fine_voxel_m so that its hundreds
+  // of iterations stay cheap, which leaves a small link a few scan points (a wrist housing of 300
+  // returns keeps 130) and the joints it holds a noisy angle. The last trim once more, from the
+  // best pose, on the points thinned to polish_voxel_m that lie near the fitted links.
+  if (prm.polish_voxel_m > 0.0 && prm.polish_voxel_m < prm.fine_voxel_m && best->converged) {
+    RefinementParams polish = prm.refinement;
+    polish.max_distance_schedule_m = {prm.refinement.max_distance_schedule_m.back()};
+    const std::vector<Eigen::Isometry3d> T_links = forwardKinematics(robot, best->T_world_base, best->q);
+    std::vector<std::pair<std::size_t, Eigen::AlignedBox3d>> boxes;  // link, mesh bounds in its frame
+    for (std::size_t l = 0; l < robot.links.size(); ++l) {
+      Eigen::AlignedBox3d b;
+      for (const Eigen::Vector3d& v : linkSurfaceMesh(robot, l).vertices) b.extend(v);
+      if (!b.isEmpty()) boxes.emplace_back(l, b);
+    }
+    const double reach = polish.max_distance_schedule_m.back();
+    FitScan dense;
+    dense.stations = stations;
+    for (std::size_t i : voxelSubsample(near, prm.polish_voxel_m)) {
+      const Eigen::Vector3d p = near[i].cast<double>();
+      bool close = false;
+      for (const auto& [l, b] : boxes) close = close || b.exteriorDistance(T_links[l].inverse() * p) <= reach;
+      if (!close) continue;
+      dense.points.push_back(p);
+      dense.station.push_back(near_station[i]);
+    }
+    const ChainRefinement polisher(robot, fine_samples, dense);
+    const Eigen::MatrixXd basis = out.base_yaw_observable ? Eigen::MatrixXd::Identity(6 + robot.dof(), 6 + robot.dof())
+                                                          : withoutBaseTrade(robot, best->T_world_base, best->q);
+    RefinementResult polished = polisher.refine(best->T_world_base, best->q, basis,
+                                                std::vector<std::uint8_t>(robot.links.size(), 1), polish);
+    out.iterations += polished.iterations;
+    // A polish that does not settle leaves the pose the thinned scan reached.
+    if (polished.converged) {
+      best = std::move(polished);
+      out.scan_points_polished = dense.points.size();
+    }
+  }
+
   // 5. Result, statistics and observability.
   out.T_world_base = best->T_world_base;
   out.q = best->q;

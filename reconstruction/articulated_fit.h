@@ -37,6 +37,8 @@ struct ArticulatedFitParams {
   double coarse_sample_spacing_m = 0.02;  // link samples for the coarse score
   std::size_t coarse_samples_per_link = 250;
   double fine_voxel_m = 0.01;             // scan thinning for the refinement
+  // The last trim once more on the scan thinned to this, near the fitted links (0: no polish).
+  double polish_voxel_m = 0.005;
   double fine_sample_spacing_m = 0.01;    // link samples for the model-to-scan term
   std::size_t fine_samples_per_link = 4000;
   double crop_margin_m = 0.15;            // beyond the robot's reach and the base search box
@@ -83,6 +85,7 @@ struct ArticulatedFitResult {
   int iterations = 0;                      // refinement iterations, all stages
   std::size_t scan_points_near = 0;        // scan points within reach of the rough pose
   std::size_t scan_points_used = 0;        // after thinning
+  std::size_t scan_points_polished = 0;    // near the fitted links at the polish's density (0: no polish)
   std::size_t coarse_evaluations = 0;
   double cost = 0.0;
   double seconds = 0.0;

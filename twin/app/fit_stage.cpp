@@ -32,6 +32,7 @@ FitStageParams readFitStageParams(const CellConfig& cell) {
   const StageParams s = cell.stage("fit");
   s.checkKnownKeys({"base_search_xy_m", "base_search_z_m", "base_search_yaw_deg", "joint_step_deg", "beam_width",
                     "base_candidates", "minima_per_joint", "refined_candidates", "max_iterations_per_level", "fine_voxel_m",
+                    "polish_voxel_m",
                     "kernel_scale_min_m", "min_joint_observability", "link_distance_m"});
   FitStageParams p;
   ArticulatedFitParams& f = p.fit;
@@ -47,6 +48,9 @@ FitStageParams readFitStageParams(const CellConfig& cell) {
   f.refined_candidates = positiveInt(s, "refined_candidates", f.refined_candidates);
   f.refinement.max_iterations_per_level = positiveInt(s, "max_iterations_per_level", f.refinement.max_iterations_per_level);
   f.fine_voxel_m = positive(s, "fine_voxel_m", f.fine_voxel_m);
+  f.polish_voxel_m = s.getDouble("polish_voxel_m", f.polish_voxel_m);
+  if (!(f.polish_voxel_m >= 0.0))
+    throw s.error("polish_voxel_m", "a number >= 0 (0: no polish)", std::to_string(f.polish_voxel_m));
   f.refinement.kernel_scale_min_m = positive(s, "kernel_scale_min_m", f.refinement.kernel_scale_min_m);
   f.min_joint_observability = s.getDouble("min_joint_observability", f.min_joint_observability);
   if (f.min_joint_observability < 0.0 || f.min_joint_observability >= 1.0)
@@ -77,9 +81,9 @@ FitStageResult runFitStage(const CellConfig& cell, const std::vector<RobotModel>
     if (!quiet) {
       std::size_t inliers = 0;
       for (const FittedLink& l : r.links) inliers += l.inliers;
-      std::fprintf(stderr, "twin fit: robot %s: %s, %zu scan points near, %zu used, %zu on the links, %d iterations, %.2f s\n",
+      std::fprintf(stderr, "twin fit: robot %s: %s, %zu scan points near, %zu used, %zu polished, %zu on the links, %d iterations, %.2f s\n",
                    rc.name.c_str(), r.converged() ? "converged" : "not converged", r.scan_points_near,
-                   r.scan_points_used, inliers, r.iterations, r.seconds);
+                   r.scan_points_used, r.scan_points_polished, inliers, r.iterations, r.seconds);
     }
     out.robots.push_back(std::move(r));
   }
@@ -132,6 +136,7 @@ std::string fitJson(const CellConfig& cell, const std::vector<RobotModel>& robot
                             {"coarse_time_s", roundSignificant(r.coarse_seconds, 4)},
                             {"scan_points_near", r.scan_points_near},
                             {"scan_points_used", r.scan_points_used},
+                            {"scan_points_polished", r.scan_points_polished},
                             {"robust_cost", roundSignificant(r.cost, 6)}};
     list.push_back(entry);
   }
