@@ -132,6 +132,28 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
   EXPECT_LE(hidden.size(), 1u) << hidden.dump();
 }
 
+// A robot no stage was tuned on, with a static pack on the upper arm and a dynamic one from the
+// upper arm to the top of the forearm. Its forearm roll (joint_4), under that clamp and harness,
+// has a broad coarse basin whose floor ripples into two dips 8 degrees apart: one answer, measured,
+// not a second one that fits alike. Its wrist housing holds 300 scan points, 130 at the
+// refinement's 1 cm thinning, which left joint_5 0.31 degrees off before the polish on the
+// denser scan. The bare flange (joint_6) is reported, not guessed.
+TEST(FitCommand, FanucM10iaFromItsRoughPose) {
+  const fs::path dir = test::scratchDir();
+  ASSERT_NO_FATAL_FAILURE(synthFitEval("fanuc", dir));
+  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
+  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
+  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
+  const auto hidden = e.at("unobservable_joints");
+  EXPECT_EQ(hidden, nlohmann::json::array({"joint_6"})) << hidden.dump();
+  // The wrist housing's inliers are those of the polish: most of its 327 returns, not 130.
+  const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
+  EXPECT_GT(f.at("diagnostics").at("scan_points_polished").get<std::size_t>(), 0u);
+  EXPECT_GT(f.at("links").at("link_5").at("inliers").get<std::size_t>(), 250u);
+}
+
 // The demo robot seen from one station behind a fence and a pillar (5 mm noise). Its base says
 // little on its own, so the true base pose ranks low among the base poses and only the chain it
 // carries tells (3 base candidates put the fit 0.7 m off); and its wrist, half hidden, scores the

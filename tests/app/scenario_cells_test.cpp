@@ -73,7 +73,7 @@ TEST_P(ScenarioCell, SynthesizesWithConsistentTruth) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCells, ScenarioCell,
-                         ::testing::Values("demo", "demo_occluded", "kr210", "kr16", "ur10", "panda"));
+                         ::testing::Values("demo", "demo_occluded", "kr210", "kr16", "ur10", "panda", "fanuc"));
 
 }  // namespace
 }  // namespace twin::test
