@@ -49,32 +49,53 @@ double baseSurfaceScore(const LinkSurfaceSamples& samples, const std::vector<int
   return n ? cost / double(n) : 0.0;
 }
 
+// Turning the base by d about the first joint's axis (world, through its origin) and that joint
+// back by d leaves the arm where it is. The yaw of the base from the rough pose, and its change per
+// turn (the sign of the axis against the rough pose's up).
+struct BaseTurn {
+  Eigen::Vector3d axis, origin;
+  double yaw_from_rough = 0.0, yaw_per_turn = 1.0;
+  BaseTurn(const RobotModel& robot, const Eigen::Isometry3d& T, const Eigen::VectorXd& q, const Eigen::Isometry3d& T_rough) {
+    const Joint& j1 = robot.joints[std::size_t(robot.actuated_joints[0])];
+    const Eigen::Isometry3d T1 = forwardKinematics(robot, T, q)[std::size_t(j1.child_link)];
+    axis = (T1.linear() * j1.axis).normalized();
+    origin = T1.translation();
+    const Eigen::Matrix3d R = T_rough.linear().transpose() * T.linear();
+    yaw_from_rough = std::atan2(R(1, 0), R(0, 0));
+    yaw_per_turn = axis.dot(T_rough.linear().col(2)) >= 0.0 ? 1.0 : -1.0;
+  }
+  Eigen::Isometry3d turned(const Eigen::Isometry3d& T, double d) const {
+    Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+    R.linear() = Eigen::AngleAxisd(d, axis).toRotationMatrix();
+    R.translation() = origin - R.linear() * origin;
+    return R * T;
+  }
+};
+
 // A base that is round about the first joint's axis leaves base yaw and the first joint angle
 // traded against each other: every (yaw + d, q1 - d) poses the arm alike. The coarse field is too
 // blunt for the small features that break the tie (a cable outlet, a foot), so sweep d on the fine
-// scan, scoring the base links alone, and keep the best before the last refinement.
+// scan, scoring the base links alone, and keep the best before the last refinement. Only turns
+// that keep the base within range_deg of the rough yaw: a square foot looks alike a quarter turn
+// away, and the rough pose is what tells those apart.
 bool resolveBaseYaw(const RobotModel& robot, const LinkSurfaceSamples& samples, const fit::ChainGroups& groups,
                     const PointKdTree& scan, const std::vector<Eigen::Vector3d>& stations, Eigen::Isometry3d& T,
-                    Eigen::VectorXd& q, double range_deg, bool& ambiguous) {
+                    Eigen::VectorXd& q, const Eigen::Isometry3d& T_rough, double range_deg, bool& ambiguous) {
   ambiguous = false;
   if (robot.dof() == 0 || groups.groups[1].empty()) return false;
   const Joint& j1 = robot.joints[std::size_t(robot.actuated_joints[0])];
   if (j1.type == JointType::kPrismatic || groups.link_group[std::size_t(j1.parent_link)] != 0) return false;
-  const std::vector<Eigen::Isometry3d> poses = forwardKinematics(robot, T, q);
-  const Eigen::Isometry3d& T1 = poses[std::size_t(j1.child_link)];
-  const Eigen::Vector3d axis = (T1.linear() * j1.axis).normalized(), origin = T1.translation();
-  const auto turned = [&](double d) {
-    Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
-    R.linear() = Eigen::AngleAxisd(d, axis).toRotationMatrix();
-    R.translation() = origin - R.linear() * origin;
-    return Eigen::Isometry3d(R * T);
-  };
+  const BaseTurn turn(robot, T, q, T_rough);
+  const auto turned = [&](double d) { return turn.turned(T, d); };
   double best_d = 0.0, best = 1e300;
   const double step = 0.5 * M_PI / 180.0;
-  const int n = int(std::ceil(range_deg * M_PI / 180.0 / step));
+  const double range = range_deg * M_PI / 180.0;
+  const int n = int(std::ceil(range / step));
+  const double yaw_now = turn.yaw_from_rough, per_turn = turn.yaw_per_turn;
   std::vector<std::pair<double, double>> profile;
   for (int k = -n; k <= n; ++k) {
     const double d = k * step;
+    if (k != 0 && std::abs(yaw_now + per_turn * d) > range) continue;
     Eigen::VectorXd qk = q;
     qk[0] -= d;
     const double s = baseSurfaceScore(samples, groups.groups[0], forwardKinematics(robot, turned(d), qk), scan,
@@ -169,7 +190,8 @@ std::vector<Eigen::VectorXd> wristFlips(const RobotModel& robot, const Eigen::Is
 // One pass of the chain: Kawasaki's sequential stages (base, then joint by joint on the links it
 // carries), then all parameters together.
 RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement& refinement,
-                                 const fit::ChainGroups& groups, const CoarseCandidate& start,
+                                 const fit::ChainGroups& groups, const Eigen::Isometry3d& T_world_base_rough,
+                                 const CoarseCandidate& start,
                                  const LinkSurfaceSamples& samples, const PointKdTree& scan_tree,
                                  const std::vector<Eigen::Vector3d>& stations, const ArticulatedFitParams& prm,
                                  const LinkSurfaceSamples& coarse_samples, const ScanDistanceField& field,
@@ -208,7 +230,7 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
     q = r.q;
     iterations += r.iterations;
   }
-  if (resolveBaseYaw(robot, samples, groups, scan_tree, stations, T, q, prm.coarse.base_yaw_range_deg,
+  if (resolveBaseYaw(robot, samples, groups, scan_tree, stations, T, q, T_world_base_rough, prm.coarse.base_yaw_range_deg,
                      base_yaw_ambiguous)) {
     const RefinementResult r = refinement.refine(T, q, Eigen::MatrixXd::Identity(n, n),
                                                  std::vector<std::uint8_t>(robot.links.size(), 1), sequential);
@@ -217,7 +239,16 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
     iterations += r.iterations;
   }
   Eigen::MatrixXd final_basis = Eigen::MatrixXd::Identity(n, n);
-  if (base_yaw_ambiguous) final_basis = withoutBaseTrade(robot, T, q);
+  if (base_yaw_ambiguous) {
+    // Traded: the scan does not tell the yaw, so the rough pose's stands, with the first joint
+    // turned to match, rather than whichever turn the sequential stages drifted to.
+    const BaseTurn turn(robot, T, q, T_world_base_rough);
+    const double d = -turn.yaw_from_rough * turn.yaw_per_turn;
+    T = turn.turned(T, d);
+    q[0] -= d;
+    fit::clampToLimits(robot, q);
+    final_basis = withoutBaseTrade(robot, T, q);
+  }
   RefinementResult all = refinement.refine(T, q, final_basis,
                                            std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
   // The coarse search chose each joint with the joints above it at their coarse values; on a small
@@ -376,7 +407,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     bool yaw_ambiguous = false;
     std::vector<double> margins = coarse.candidates[c].joint_margins;
     margins.resize(std::size_t(robot.dof()), 1.0);
-    RefinementResult r = refineCandidate(robot, refinement, groups, coarse.candidates[c], fine_samples, scan_tree,
+    RefinementResult r = refineCandidate(robot, refinement, groups, T_world_base_rough, coarse.candidates[c], fine_samples, scan_tree,
                                          stations, prm, coarse_samples, field, q_guess, &occlusion, yaw_ambiguous, margins);
     out.iterations += r.iterations;
     if (!best || r.cost < best->cost) {

@@ -159,7 +159,10 @@ std::vector<BasePose> searchBase(const PoseScore& base_only, const PoseScore& wi
   }
   const std::size_t handed = std::size_t(std::max(1, prm.base_candidates));
   seeds = distinctBest(seeds, handed, 2.0 * step, 2.0 * ystep);
-  // Hill climbing on the 80 neighbours at half, then a quarter of the grid step.
+  // Hill climbing on the 80 neighbours at half, then a quarter of the grid step, within the search
+  // box: a base that looks alike turned by a quarter turn (a square foot) would otherwise climb out
+  // of the box to the turned look-alike, with the first joint turned back by as much.
+  const Eigen::Vector4d box(prm.base_xy_range_m, prm.base_xy_range_m, prm.base_z_range_m, prm.base_yaw_range_deg * kDeg);
   for (BasePose& s : seeds) {
     for (double f : {0.5, 0.25}) {
       const Eigen::Vector4d h(step * f, step * f, step * f, ystep * f);
@@ -172,8 +175,10 @@ std::vector<BasePose> searchBase(const PoseScore& base_only, const PoseScore& wi
           for (int a = 0; a < 4; ++a, k /= 3) d[a] = double(k % 3 - 1) * h[a];
           BasePose b;
           b.p = s.p + d;
+          if ((b.p.cwiseAbs() - box).maxCoeff() > 1e-12) continue;
           around.push_back(b);
         }
+        if (around.empty()) break;
         scoreBases(around, with_first, T_rough);
         evaluations += around.size() * first_cost;
         const auto best = std::min_element(around.begin(), around.end(),

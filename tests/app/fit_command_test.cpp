@@ -103,17 +103,21 @@ TEST(FitCommand, AnotherStateAndTheOppositeOffset) {
   expectAcceptance(s);
 }
 
-// `twin synth` of scenarios/<name>, `twin fit` of its cell into dir/run, `twin eval` into
+// `twin synth` of a cell, `twin fit` of the cell it writes into dir/run, `twin eval` into
 // dir/eval.json.
-void synthFitEval(const std::string& name, const fs::path& dir) {
-  const TwinRun synth = runTwin("synth " + (test::sourceDir() / "scenarios" / name / "cell.yaml").string() + " --out " +
-                                    (dir / "synth").string(), dir);
+void synthFitEvalCell(const fs::path& cell, const fs::path& dir) {
+  const TwinRun synth = runTwin("synth " + cell.string() + " --out " + (dir / "synth").string(), dir);
   ASSERT_EQ(synth.status, 0) << synth.err;
   const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
   ASSERT_EQ(fit.status, 0) << fit.err;
   const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
                                    " --json " + (dir / "eval.json").string(), dir);
   ASSERT_EQ(eval.status, 0) << eval.err;
+}
+
+// The same for scenarios/<name>.
+void synthFitEval(const std::string& name, const fs::path& dir) {
+  synthFitEvalCell(test::sourceDir() / "scenarios" / name / "cell.yaml", dir);
 }
 
 // A real robot model (../shared/assets) with static packs, two stations: the acceptance figures on
@@ -152,6 +156,27 @@ TEST(FitCommand, FanucM10iaFromItsRoughPose) {
   const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
   EXPECT_GT(f.at("diagnostics").at("scan_points_polished").get<std::size_t>(), 0u);
   EXPECT_GT(f.at("links").at("link_5").at("inliers").get<std::size_t>(), 250u);
+}
+
+// The FANUC's foot is square: turned a quarter turn, with joint_1 turned back by as much, the robot
+// looks alike. From a rough yaw 28 degrees off the truth the coarse hill climb used to walk out of
+// its +-35 degree box to that look-alike (base and joint_1 both 90 degrees off); the base search
+// and the yaw resolution now stay within the box around the rough pose.
+TEST(FitCommand, FanucSquareFootStaysWithinTheYawBoxOfItsRoughPose) {
+  const fs::path dir = test::scratchDir();
+  std::string yaml = test::readFileBytes(test::sourceDir() / "scenarios/fanuc/cell.yaml");
+  yaml = replaceOnce(yaml, "../../../shared/assets/robots/fanuc_m10ia/fanuc_m10ia.urdf",
+                     (test::sharedAssets() / "robots/fanuc_m10ia/fanuc_m10ia.urdf").string());
+  yaml = replaceOnce(yaml, "base: {xyz: [0.2, -0.15, 0], rpy_deg: [0, 0, 20]}", "base: {xyz: [-0.25, 0.2, 0], rpy_deg: [0, 0, -28]}");
+  yaml = replaceOnce(yaml, "joints_deg: {joint_1: 25, joint_2: 15, joint_3: -10, joint_4: 40, joint_5: -45, joint_6: 70}",
+                     "joints_deg: {joint_1: -35, joint_2: -20, joint_3: 20, joint_4: -90, joint_5: 60, joint_6: 10}");
+  std::ofstream(dir / "cell.yaml") << yaml;
+  ASSERT_NO_FATAL_FAILURE(synthFitEvalCell(dir / "cell.yaml", dir));
+  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
+  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
+  EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
 }
 
 // The demo robot seen from one station behind a fence and a pillar (5 mm noise). Its base says
