@@ -54,6 +54,11 @@ fs::path writeCell(const fs::path& dir, const std::string& rough_base, const std
   return cell;
 }
 
+// The robot of dir/eval.json.
+nlohmann::json evalRobot(const fs::path& dir) {
+  return nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+}
+
 struct Scores {
   double median_deg = 1e9, max_deg = 1e9, base_mm = 1e9, base_deg = 1e9;
   bool converged = false;
@@ -70,7 +75,7 @@ Scores fitAndEval(const fs::path& dir, const std::string& rough_base, const std:
   EXPECT_EQ(eval.status, 0) << eval.err;
   Scores s;
   if (!fs::exists(dir / "eval.json") || !fs::exists(dir / "run/fit.json")) return s;
-  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  const nlohmann::json e = evalRobot(dir);
   s.median_deg = e.at("joint_error_deg").at("median").get<double>();
   s.max_deg = e.at("joint_error_deg").at("max").get<double>();
   s.base_mm = e.at("base_translation_error_mm").get<double>();
@@ -115,6 +120,14 @@ void synthFitEvalCell(const fs::path& cell, const fs::path& dir) {
   ASSERT_EQ(eval.status, 0) << eval.err;
 }
 
+// The acceptance figures on a robot of eval.json (over the joints it scores).
+void expectAcceptance(const nlohmann::json& e) {
+  EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
+  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
+  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
+  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
+}
+
 // The same for scenarios/<name>.
 void synthFitEval(const std::string& name, const fs::path& dir) {
   synthFitEvalCell(test::sourceDir() / "scenarios" / name / "cell.yaml", dir);
@@ -126,11 +139,8 @@ void synthFitEval(const std::string& name, const fs::path& dir) {
 TEST(FitCommand, KukaKr210FromItsRoughPose) {
   const fs::path dir = test::scratchDir();
   ASSERT_NO_FATAL_FAILURE(synthFitEval("kr210", dir));
-  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
-  EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
-  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
-  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
-  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
+  const nlohmann::json e = evalRobot(dir);
+  expectAcceptance(e);
   const auto hidden = e.at("unobservable_joints");
   EXPECT_EQ(std::count(hidden.begin(), hidden.end(), "joint_a6"), 1) << hidden.dump();
   EXPECT_LE(hidden.size(), 1u) << hidden.dump();
@@ -145,11 +155,8 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
 TEST(FitCommand, FanucM10iaFromItsRoughPose) {
   const fs::path dir = test::scratchDir();
   ASSERT_NO_FATAL_FAILURE(synthFitEval("fanuc", dir));
-  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
-  EXPECT_LE(e.at("joint_error_deg").at("median").get<double>(), 0.1);
-  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
-  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
-  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
+  const nlohmann::json e = evalRobot(dir);
+  expectAcceptance(e);
   const auto hidden = e.at("unobservable_joints");
   EXPECT_EQ(hidden, nlohmann::json::array({"joint_6"})) << hidden.dump();
   // The wrist housing's inliers are those of the polish: most of its 327 returns, not 130.
@@ -172,10 +179,8 @@ TEST(FitCommand, FanucSquareFootStaysWithinTheYawBoxOfItsRoughPose) {
                      "joints_deg: {joint_1: -35, joint_2: -20, joint_3: 20, joint_4: -90, joint_5: 60, joint_6: 10}");
   std::ofstream(dir / "cell.yaml") << yaml;
   ASSERT_NO_FATAL_FAILURE(synthFitEvalCell(dir / "cell.yaml", dir));
-  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
-  EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
-  EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
-  EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
+  const nlohmann::json e = evalRobot(dir);
+  expectAcceptance(e);
   EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
 }
 
@@ -189,7 +194,7 @@ TEST(FitCommand, FanucSquareFootStaysWithinTheYawBoxOfItsRoughPose) {
 TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseYawAndWrist) {
   const fs::path dir = test::scratchDir();
   ASSERT_NO_FATAL_FAILURE(synthFitEval("demo_occluded", dir));
-  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  const nlohmann::json e = evalRobot(dir);
   EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
   EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);
   const auto per_joint = e.at("joint_error_deg").at("per_joint");
@@ -210,7 +215,7 @@ TEST(FitCommand, Ur10RoundBaseReportsItsYawTradedAgainstThePan) {
   EXPECT_FALSE(f.at("base_yaw_observable").get<bool>());
   const auto hidden = f.at("unobservable_joints");
   EXPECT_EQ(std::count(hidden.begin(), hidden.end(), "shoulder_pan_joint"), 1) << hidden.dump();
-  const auto e = nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
+  const nlohmann::json e = evalRobot(dir);
   EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
   EXPECT_LE(e.at("joint_error_deg").at("max").get<double>(), 0.3);
 }
