@@ -222,16 +222,23 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
       const double cost = last.count ? last.cost / double(last.count) : 0.0;
       const bool cost_settled = previous_cost >= 0.0 && previous_cost - cost <= prm.relative_cost_tolerance * previous_cost;
       previous_cost = cost;
+      // Floors on the diagonal, in the full coordinates, so that a direction the data hardly sees
+      // (a round flange's roll) is damped instead of taking a huge step on noise: a joint's at
+      // observability_floor of the motion it gives its matched points (the observability ratio's
+      // denominator), the base's at damping_floor of its mean. A floor relative to the mean of
+      // all parameters damped a small wrist (a FANUC's joint 5: 3e-5 of the mean, observability
+      // 0.13) thirty-fold, and its steps crawled below the convergence tolerance 1 degree short.
+      Eigen::VectorXd floor = Eigen::VectorXd::Zero(n);
+      const Eigen::VectorXd full_diag = last.H.diagonal();
+      const double base_mean = full_diag.head<6>().mean();
+      for (int a = 0; a < 6; ++a) floor[a] = std::max(0.0, prm.damping_floor * base_mean - full_diag[a]);
+      for (int j = 0; j < robot.dof(); ++j)
+        floor[6 + j] = std::max(0.0, prm.observability_floor * last.motion[j] - full_diag[6 + j]);
       // Normal equations in the free coordinates: delta = B * d.
-      Eigen::MatrixXd H = B.transpose() * last.H * B;
+      const Eigen::VectorXd raw_diag = (B.transpose() * last.H * B).diagonal();
+      Eigen::MatrixXd H = B.transpose() * (last.H + Eigen::MatrixXd(floor.asDiagonal())) * B;
       const Eigen::VectorXd g = B.transpose() * last.g;
-      // Marquardt scaling with a floor: a direction the data hardly sees (a round flange's roll) gets
-      // damped like an average one instead of taking a huge step on noise.
-      const Eigen::VectorXd raw_diag = H.diagonal();
-      const double mean_diag = raw_diag.mean();
-      const Eigen::VectorXd diag = raw_diag.cwiseMax(prm.damping_floor * std::max(1e-30, mean_diag));
-      H.diagonal() += prm.damping * diag;
-      H.diagonal() += (diag - raw_diag).cwiseMax(0.0);
+      H.diagonal() += prm.damping * H.diagonal();  // Marquardt scaling
       const Eigen::VectorXd step = H.ldlt().solve(-g);
       if (!step.allFinite()) break;
       // How far the step moves the matched surfaces, RMS along their normals, per parameter.

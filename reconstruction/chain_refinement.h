@@ -47,9 +47,12 @@ struct RefinementParams {
   double surface_motion_tolerance_m = 3e-5;
   double model_to_scan_weight = 0.5;
   double damping = 1e-4;  // Marquardt: H + damping * diag(H)
-  // diag(H) entries below damping_floor * mean(diag H) are raised to it (and added to H), so an
-  // unobservable direction stays put instead of wandering on noise.
+  // Diagonal floors (added to H), so that an unobservable direction stays put instead of wandering
+  // on noise: a joint's H_jj is raised to observability_floor times the motion it gives its
+  // matched points (sum w |dx/dq_j|^2; the ratio is the reported observability), the base's six to
+  // damping_floor times their mean.
   double damping_floor = 1e-3;
+  double observability_floor = 0.01;
   double sparse_above_m = 0.015;  // trims wider than this use only FitScan::sparse points
 };
 

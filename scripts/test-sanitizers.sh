@@ -66,8 +66,9 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 # bytes, not memory: `BuildCommand.SmallDemoCellGivesACompleteTwin` and the check tests run the same
 # build and check once. Two demo-robot fits from other rough poses and states run the code of
 # `FitCommand.DemoBehindAFenceFromOneStationFindsBaseYawAndWrist` (which adds the occlusion and the
-# yaw and wrist resolution) with other numbers, and the two FANUC fits run that of
-# `FitCommand.KukaKr210FromItsRoughPose` on another real robot.
+# yaw and wrist resolution) with other numbers, and two FANUC fits run that of
+# `FitCommand.KukaKr210FromItsRoughPose` on another real robot (the FANUC on a track stays: no
+# other test sweeps and refines a prismatic joint).
 repeats='^(PipelineDeterminism\.BuildAndCheckSameBytesWithOneAndTwoThreads|FitCommand\.AnotherStateAndTheOppositeOffset|FitCommand\.DemoRobotFromRoughPoseOffByPointThreeMetresAndThirtyDegrees|FitCommand\.FanucM10iaFromItsRoughPose|FitCommand\.FanucSquareFootStaysWithinTheYawBoxOfItsRoughPose)$'
 status=0
 run_ctest() { ctest --test-dir "$build_dir" --output-on-failure --parallel "$jobs" --timeout 1800 "$@" || status=$?; }

@@ -110,10 +110,10 @@ TEST(FitCommand, AnotherStateAndTheOppositeOffset) {
 
 // `twin synth` of a cell, `twin fit` of the cell it writes into dir/run, `twin eval` into
 // dir/eval.json.
-void synthFitEvalCell(const fs::path& cell, const fs::path& dir) {
-  const TwinRun synth = runTwin("synth " + cell.string() + " --out " + (dir / "synth").string(), dir);
+void synthFitEvalCell(const fs::path& cell, const fs::path& dir, const std::string& options = "") {
+  const TwinRun synth = runTwin("synth " + cell.string() + " --out " + (dir / "synth").string() + options, dir);
   ASSERT_EQ(synth.status, 0) << synth.err;
-  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
+  const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string() + options, dir);
   ASSERT_EQ(fit.status, 0) << fit.err;
   const TwinRun eval = runTwin("eval " + (dir / "run").string() + " --truth " + (dir / "synth/truth").string() +
                                    " --json " + (dir / "eval.json").string(), dir);
@@ -182,6 +182,49 @@ TEST(FitCommand, FanucSquareFootStaysWithinTheYawBoxOfItsRoughPose) {
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
   EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
+}
+
+// The FANUC M-10iA on a 3.2 m linear track, a prismatic seventh axis (robots in car plants often
+// stand on one): the carriage found to a fraction of a millimetre, and the small wrist refined to
+// its minimum. Its joint_5 holds 3e-5 of the mean of the normal equations' diagonal (observability
+// 0.13): a damping floor relative to that mean damped it thirty-fold, and its steps crawled below
+// the convergence tolerance 1 degree short, reported as measured.
+TEST(FitCommand, FanucOnALinearTrack) {
+  const fs::path dir = test::scratchDir();
+  const fs::path fanuc = test::sharedAssets() / "robots/fanuc_m10ia";
+  std::string urdf = test::readFileBytes(fanuc / "fanuc_m10ia.urdf");
+  // The meshes stay in ../shared, found through a package root.
+  const std::string relative = "filename=\"meshes/", package = "filename=\"package://fanuc_m10ia/meshes/";
+  for (std::size_t at = 0; (at = urdf.find(relative, at)) != std::string::npos; at += package.size())
+    urdf.replace(at, relative.size(), package);
+  const std::string track = R"(
+  <link name="track">
+    <visual><origin xyz="0 0 0.1"/><geometry><box size="4.0 0.5 0.2"/></geometry></visual>
+  </link>
+  <link name="carriage">
+    <visual><origin xyz="0 0 0.05"/><geometry><box size="0.6 0.6 0.1"/></geometry></visual>
+  </link>
+  <joint name="rail" type="prismatic">
+    <parent link="track"/><child link="carriage"/><origin xyz="0 0 0.2"/><axis xyz="1 0 0"/>
+    <limit lower="-1.6" upper="1.6" effort="0" velocity="1.0"/>
+  </joint>
+  <joint name="carriage-base_link" type="fixed">
+    <parent link="carriage"/><child link="base_link"/><origin xyz="0 0 0.1"/>
+  </joint>)";
+  const auto robot_tag = urdf.find('>', urdf.find("<robot"));
+  ASSERT_NE(robot_tag, std::string::npos);
+  urdf.insert(robot_tag + 1, track);
+  std::ofstream(dir / "track_fanuc.urdf") << urdf;
+  std::string yaml = test::readFileBytes(test::sourceDir() / "scenarios/fanuc/cell.yaml");
+  yaml = replaceOnce(yaml, "../../../shared/assets/robots/fanuc_m10ia/fanuc_m10ia.urdf", (dir / "track_fanuc.urdf").string());
+  yaml = replaceOnce(yaml, "base: {xyz: [0.2, -0.15, 0], rpy_deg: [0, 0, 20]}", "base: {xyz: [0.15, 0.1, 0], rpy_deg: [0, 0, 8]}");
+  yaml = replaceOnce(yaml, "joints_deg: {joint_1: 25,", "joints_deg: {rail: 700, joint_1: 25,");
+  std::ofstream(dir / "cell.yaml") << yaml;
+  ASSERT_NO_FATAL_FAILURE(synthFitEvalCell(dir / "cell.yaml", dir, " --package-path " + fanuc.parent_path().string()));
+  const nlohmann::json e = evalRobot(dir);
+  expectAcceptance(e);
+  EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
+  EXPECT_LE(std::abs(e.at("joint_error_mm").at("per_joint").at("rail").get<double>()), 1.0);
 }
 
 // The demo robot seen from one station behind a fence and a pillar (5 mm noise). Its base says
