@@ -86,19 +86,17 @@ bool resolveBaseYaw(const RobotModel& robot, const LinkSurfaceSamples& samples, 
   const Joint& j1 = robot.joints[std::size_t(robot.actuated_joints[0])];
   if (j1.type == JointType::kPrismatic || groups.link_group[std::size_t(j1.parent_link)] != 0) return false;
   const BaseTurn turn(robot, T, q, T_rough);
-  const auto turned = [&](double d) { return turn.turned(T, d); };
   double best_d = 0.0, best = 1e300;
   const double step = 0.5 * M_PI / 180.0;
   const double range = range_deg * M_PI / 180.0;
   const int n = int(std::ceil(range / step));
-  const double yaw_now = turn.yaw_from_rough, per_turn = turn.yaw_per_turn;
   std::vector<std::pair<double, double>> profile;
   for (int k = -n; k <= n; ++k) {
     const double d = k * step;
-    if (k != 0 && std::abs(yaw_now + per_turn * d) > range) continue;
+    if (k != 0 && std::abs(turn.yaw_from_rough + turn.yaw_per_turn * d) > range) continue;
     Eigen::VectorXd qk = q;
     qk[0] -= d;
-    const double s = baseSurfaceScore(samples, groups.groups[0], forwardKinematics(robot, turned(d), qk), scan,
+    const double s = baseSurfaceScore(samples, groups.groups[0], forwardKinematics(robot, turn.turned(T, d), qk), scan,
                                       stations, 0.01);
     profile.emplace_back(d, s);
     if (s < best - 1e-12) {
@@ -125,7 +123,7 @@ bool resolveBaseYaw(const RobotModel& robot, const LinkSurfaceSamples& samples, 
   for (const auto& [d, s] : profile)
     if (std::abs(d - best_d) >= far && s < best + margin) ambiguous = true;
   if (ambiguous || best_d == 0.0) return false;
-  T = turned(best_d);
+  T = turn.turned(T, best_d);
   q[0] -= best_d;
   fit::clampToLimits(robot, q);
   return true;

@@ -411,7 +411,7 @@ double resweepJoint(const RobotModel& robot, const LinkSurfaceSamples& samples, 
     const double separation = joint.type == JointType::kPrismatic ? 4.0 * prm.joint_step_m : prm.minima_separation_deg * kDeg;
     bool flat = false;
     const std::vector<std::size_t> picks =
-        fit::pickAngles(curve, circular, 2, int(std::lround(separation / step)), prm.flat_score_range, flat);
+        fit::pickAngles(curve, circular, 1, int(std::lround(separation / step)), prm.flat_score_range, flat);
     const std::size_t other = picks.empty() ? std::size_t(-1)
                                             : fit::otherBasin(curve, circular, picks[0], int(std::lround(separation / step)),
                                                          prm.basin_barrier_fraction);

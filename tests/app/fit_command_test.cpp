@@ -141,9 +141,7 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
   ASSERT_NO_FATAL_FAILURE(synthFitEval("kr210", dir));
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
-  const auto hidden = e.at("unobservable_joints");
-  EXPECT_EQ(std::count(hidden.begin(), hidden.end(), "joint_a6"), 1) << hidden.dump();
-  EXPECT_LE(hidden.size(), 1u) << hidden.dump();
+  EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_a6"}));
 }
 
 // A robot no stage was tuned on, with a static pack on the upper arm and a dynamic one from the
@@ -157,8 +155,7 @@ TEST(FitCommand, FanucM10iaFromItsRoughPose) {
   ASSERT_NO_FATAL_FAILURE(synthFitEval("fanuc", dir));
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
-  const auto hidden = e.at("unobservable_joints");
-  EXPECT_EQ(hidden, nlohmann::json::array({"joint_6"})) << hidden.dump();
+  EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
   // The wrist housing's inliers are those of the polish: most of its 327 returns, not 130.
   const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
   EXPECT_GT(f.at("diagnostics").at("scan_points_polished").get<std::size_t>(), 0u);
