@@ -36,8 +36,11 @@ struct CoarseSearchParams {
   // a fence, on a pedestal) scores poorly on its own and its true pose may rank only 7th; the
   // chain it carries then decides (demo_occluded: 3 put the fit 0.7 m off, 8 finds the truth).
   int base_candidates = 8;
-  double joint_step_deg = 2.0;    // sweep step of every revolute joint (prismatic: joint_step_m)
-  double joint_step_m = 0.005;
+  double joint_step_deg = 2.0;  // sweep step of every revolute joint (prismatic: joint_step_m)
+  // 2 degrees move a point half a metre from the axis by 1.7 cm: a slide sweeps at the same spatial
+  // step, well inside tau, so each basin still holds several samples. 5 mm made a 3.2 m track 70 %
+  // of the fit's time (2.5 M link-group scores against 0.85 M) for the same carriage position.
+  double joint_step_m = 0.02;
   // Each joint angle is ranked with the best placement of the next joint's links over a sweep at
   // this step (0: no lookahead, the paper's strictly sequential order).
   double lookahead_step_deg = 6.0;
