@@ -15,13 +15,20 @@ double polylineLength(const std::vector<Eigen::Vector3d>& p) {
 
 struct Edge {
   std::size_t u = 0, v = 0, branch = 0;
-  double length = 0.0;
+  double length = 0.0, radius = 0.0;  // median radius
 };
+
+double medianRadius(const std::vector<double>& r) {
+  if (r.empty()) return 0.0;
+  std::vector<double> s = r;
+  std::nth_element(s.begin(), s.begin() + long(s.size() / 2), s.end());
+  return s[s.size() / 2];
+}
 
 }  // namespace
 
 RopeTrunk ropeTrunk(const std::vector<TrunkBranch>& branches, const std::vector<Eigen::Vector3d>& clamp_points,
-                    double join_tolerance_m) {
+                    double join_tolerance_m, double thicker_fraction) {
   RopeTrunk out;
   std::vector<Eigen::Vector3d> vertex;
   auto vertexOf = [&vertex, join_tolerance_m](const Eigen::Vector3d& p) {
@@ -36,7 +43,7 @@ RopeTrunk ropeTrunk(const std::vector<TrunkBranch>& branches, const std::vector<
     if (c.size() < 2) continue;
     const std::size_t u = vertexOf(c.front());
     const std::size_t v = vertexOf(c.back());
-    edges.push_back({u, v, b, polylineLength(c)});
+    edges.push_back({u, v, b, polylineLength(c), medianRadius(branches[b].radius)});
   }
   if (vertex.empty()) return out;
   std::vector<std::size_t> at(clamp_points.size(), 0);
@@ -51,13 +58,18 @@ RopeTrunk ropeTrunk(const std::vector<TrunkBranch>& branches, const std::vector<
     }
   }
   // Paths from each clamp's vertex: depth-first over the tree, remembering the arriving edge.
-  std::vector<std::pair<std::size_t, bool>> path;  // (edge, runs u -> v along the path)
-  double best_length = -1.0;
+  struct Candidate {
+    std::size_t a = 0, b = 0;
+    double length = 0.0, thin = 0.0;  // thin: median radius of the thinnest branch on the path
+    std::vector<std::pair<std::size_t, bool>> path;  // (edge, runs u -> v along the path)
+  };
+  std::vector<Candidate> candidates;
   for (std::size_t i = 0; i < clamp_points.size(); ++i) {
     std::vector<long> via(vertex.size(), -1);
-    std::vector<double> dist(vertex.size(), -1.0);
+    std::vector<double> dist(vertex.size(), -1.0), thin(vertex.size(), 0.0);
     std::vector<std::size_t> stack{at[i]};
     dist[at[i]] = 0.0;
+    thin[at[i]] = std::numeric_limits<double>::infinity();
     while (!stack.empty()) {
       const std::size_t u = stack.back();
       stack.pop_back();
@@ -66,26 +78,33 @@ RopeTrunk ropeTrunk(const std::vector<TrunkBranch>& branches, const std::vector<
         const std::size_t w = edges[e].u == u ? edges[e].v : edges[e].u;
         if (dist[w] >= 0.0) continue;  // a tree: each vertex is reached once (loops are cut)
         dist[w] = dist[u] + edges[e].length;
+        thin[w] = std::min(thin[u], edges[e].radius);
         via[w] = static_cast<long>(e);
         stack.push_back(w);
       }
     }
     for (std::size_t j = i + 1; j < clamp_points.size(); ++j) {
-      if (at[j] == at[i] || dist[at[j]] <= best_length) continue;
-      best_length = dist[at[j]];
-      out.clamp_a = i;
-      out.clamp_b = j;
-      path.clear();
+      if (at[j] == at[i] || !(dist[at[j]] > 0.0)) continue;
+      Candidate c{i, j, dist[at[j]], thin[at[j]], {}};
       for (std::size_t w = at[j]; w != at[i];) {
         const Edge& e = edges[static_cast<std::size_t>(via[w])];
         const bool forward = e.v == w;
-        path.emplace_back(static_cast<std::size_t>(via[w]), forward);
+        c.path.emplace_back(static_cast<std::size_t>(via[w]), forward);
         w = forward ? e.u : e.v;
       }
-      std::reverse(path.begin(), path.end());
+      std::reverse(c.path.begin(), c.path.end());
+      candidates.push_back(std::move(c));
     }
   }
-  if (best_length <= 0.0) return out;
+  double thickest = 0.0;
+  for (const Candidate& c : candidates) thickest = std::max(thickest, c.thin);
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates)
+    if (c.thin >= thicker_fraction * thickest && (!best || c.length > best->length)) best = &c;
+  if (!best) return out;
+  out.clamp_a = best->a;
+  out.clamp_b = best->b;
+  const std::vector<std::pair<std::size_t, bool>>& path = best->path;
   for (const std::pair<std::size_t, bool>& step : path) {
     const TrunkBranch& b = branches[edges[step.first].branch];
     std::vector<Eigen::Vector3d> c = b.centerline;

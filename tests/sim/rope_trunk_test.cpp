@@ -1,5 +1,5 @@
-// The trunk of a branched harness (sim/rope_trunk.h) against trees whose longest clamp-to-clamp
-// path is known by construction.
+// The trunk of a branched harness (sim/rope_trunk.h) against trees whose thick and longest
+// clamp-to-clamp paths are known by construction.
 #include "sim/rope_trunk.h"
 
 #include <gtest/gtest.h>
@@ -49,6 +49,39 @@ TEST(RopeTrunk, BranchedHarnessTakesTheLongestClampToClampPath) {
   EXPECT_EQ(at_junction, 1);
   // Monotone in x: no branch runs backwards.
   for (std::size_t i = 1; i < t.centerline.size(); ++i) EXPECT_GT(t.centerline[i].x(), t.centerline[i - 1].x()) << i;
+}
+
+// The demo's forearm tree: a 16 mm trunk from c0 over the junction to c1 and a long 12 mm branch
+// to c2. The longest path (c1 - J - c2, 1.88 m) runs out along the branch; the trunk is the thick
+// path c0 - J - c1 (1.6 m).
+std::vector<TrunkBranch> forearmTree(double branch_radius) {
+  const V j(0, 0, 0), e0(-0.72, 0, 0), e1(0.88, 0, 0), e2(0, -1.0, 0);
+  return {{line(e0, j), {0.016}}, {line(e1, j), {0.0165}}, {line(e2, j), {branch_radius}}};
+}
+
+TEST(RopeTrunk, TheThickPathWinsOverALongerOneThroughAThinBranch) {
+  const std::vector<V> clamps = {V(-0.725, 0, 0), V(0.886, 0, 0), V(0, -1.004, 0)};
+  const RopeTrunk t = ropeTrunk(forearmTree(0.012), clamps);
+  ASSERT_TRUE(t.found);
+  EXPECT_EQ(t.clamp_a, 0u);
+  EXPECT_EQ(t.clamp_b, 1u);
+  EXPECT_EQ(t.branches, (std::vector<std::size_t>{0, 1}));
+  EXPECT_NEAR(t.length_m, 1.6, 1e-9);
+  for (double r : t.radius) EXPECT_GE(r, 0.016);
+}
+
+TEST(RopeTrunk, RadiiAlikeWithinTheFractionLeaveTheLongestPath) {
+  // The branch 6 % thinner than the trunk: within the scatter of fitted radii, so the longest path.
+  const std::vector<V> clamps = {V(-0.725, 0, 0), V(0.886, 0, 0), V(0, -1.004, 0)};
+  const RopeTrunk t = ropeTrunk(forearmTree(0.015), clamps);
+  ASSERT_TRUE(t.found);
+  EXPECT_EQ(t.clamp_a, 1u);
+  EXPECT_EQ(t.clamp_b, 2u);
+  EXPECT_NEAR(t.length_m, 1.88, 1e-9);
+  // ... and a stricter fraction calls the branch thinner.
+  const RopeTrunk strict = ropeTrunk(forearmTree(0.015), clamps, 1e-4, 0.95);
+  EXPECT_EQ(strict.clamp_a, 0u);
+  EXPECT_EQ(strict.clamp_b, 1u);
 }
 
 TEST(RopeTrunk, UnbranchedHarnessIsItsOneBranchWhicheverWayItRuns) {
