@@ -462,6 +462,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   // 5. Result, statistics and observability.
   out.T_world_base = best->T_world_base;
   out.q = best->q;
+  fit::nearestTurns(robot, q_guess ? *q_guess : Eigen::VectorXd::Zero(robot.dof()), out.q);
   out.cost = best->cost;
   out.joint_observability = best->joint_observability;
   out.joint_std_rad = best->joint_std_rad;

@@ -1,6 +1,7 @@
 #include "reconstruction/internal/chain_model.h"
 
 #include <cmath>
+#include <limits>
 
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
@@ -91,6 +92,28 @@ void clampToLimits(const RobotModel& robot, Eigen::VectorXd& q) {
       continue;
     }
     q[i] = std::min(std::max(q[i], j.limits.lower), j.limits.upper);
+  }
+}
+
+void nearestTurns(const RobotModel& robot, const Eigen::VectorXd& reference, Eigen::VectorXd& q) {
+  if (q.size() != robot.dof() || reference.size() != robot.dof()) throw InternalError("nearestTurns: sizes != dof");
+  const double turn = 2.0 * M_PI;
+  for (int i = 0; i < robot.dof(); ++i) {
+    const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
+    if (j.type == JointType::kPrismatic) continue;
+    double lo = j.limits.lower, hi = j.limits.upper;
+    if (j.type == JointType::kContinuous || !std::isfinite(lo) || !std::isfinite(hi)) {
+      lo = -std::numeric_limits<double>::infinity();
+      hi = std::numeric_limits<double>::infinity();
+    }
+    const double nearest = reference[i] + std::remainder(q[i] - reference[i], turn);
+    // The candidates q + k turns inside the limits, nearest the reference first.
+    double best = q[i];
+    for (const double c : {nearest, nearest - turn, nearest + turn}) {
+      if (c < lo || c > hi) continue;
+      if (std::abs(c - reference[i]) < std::abs(best - reference[i]) || best < lo || best > hi) best = c;
+    }
+    q[i] = best;
   }
 }
 

@@ -52,4 +52,11 @@ Eigen::Isometry3d applyBaseTwist(const Eigen::Isometry3d& T, const Eigen::Matrix
 // q clamped into every actuated joint's limits (continuous joints wrapped to (-pi, pi]).
 void clampToLimits(const RobotModel& robot, Eigen::VectorXd& q);
 
+// A revolute joint whose range spans more than a turn (a wrist roll of +-350 deg) poses its links
+// alike at q and q +- 2 pi, so the scan cannot tell them apart; the dress pack can, wound a turn
+// round the forearm. Each such angle is moved by whole turns, within its limits, to the one
+// nearest reference[i] (the joint guess, or 0: robots are dressed at home, and a taught program
+// that starts a turn away from the scan state would wind its harness on the way there).
+void nearestTurns(const RobotModel& robot, const Eigen::VectorXd& reference, Eigen::VectorXd& q);
+
 }  // namespace twin::fit

@@ -59,6 +59,22 @@ nlohmann::json evalRobot(const fs::path& dir) {
   return nlohmann::json::parse(test::readFileBytes(dir / "eval.json")).at("fit").at("robots").at(0);
 }
 
+// The fitted angles of dir/run/fit.json on the truth's turn: twin eval scores angles modulo a
+// turn, as the scan sees them, but a wrist roll of +-350 deg fitted a turn away winds the dress
+// pack round the forearm in every simulation that starts from it. The truth states of these cells
+// lie within half a turn of 0, where the fit puts a multi-turn joint when it has no guess.
+void expectTruthTurns(const fs::path& dir) {
+  const auto robot = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
+  const auto fit = robot.at("joints"), hidden = robot.at("unobservable_joints");
+  const auto truth = nlohmann::json::parse(test::readFileBytes(dir / "synth/truth/state.json")).at("robots").at(0).at("joints");
+  for (auto it = truth.begin(); it != truth.end(); ++it) {
+    if (!it.value().contains("deg")) continue;  // a slide
+    if (std::find(hidden.begin(), hidden.end(), it.key()) != hidden.end()) continue;  // not measured
+    ASSERT_TRUE(fit.contains(it.key())) << it.key();
+    EXPECT_LT(std::abs(fit.at(it.key()).at("deg").get<double>() - it.value().at("deg").get<double>()), 90.0) << it.key();
+  }
+}
+
 struct Scores {
   double median_deg = 1e9, max_deg = 1e9, base_mm = 1e9, base_deg = 1e9;
   bool converged = false;
@@ -83,6 +99,7 @@ Scores fitAndEval(const fs::path& dir, const std::string& rough_base, const std:
   const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
   s.converged = f.at("converged").get<bool>();
   EXPECT_TRUE(fs::exists(dir / "run/candidates.ply"));
+  expectTruthTurns(dir);
   return s;
 }
 
@@ -141,6 +158,7 @@ TEST(FitCommand, KukaKr210FromItsRoughPose) {
   ASSERT_NO_FATAL_FAILURE(synthFitEval("kr210", dir));
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
+  expectTruthTurns(dir);
   EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_a6"}));
 }
 
@@ -155,6 +173,7 @@ TEST(FitCommand, FanucM10iaFromItsRoughPose) {
   ASSERT_NO_FATAL_FAILURE(synthFitEval("fanuc", dir));
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
+  expectTruthTurns(dir);
   EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
   // The wrist housing's inliers are those of the polish: most of its 327 returns, not 130.
   const auto f = nlohmann::json::parse(test::readFileBytes(dir / "run/fit.json")).at("robots").at(0);
@@ -178,6 +197,7 @@ TEST(FitCommand, FanucSquareFootStaysWithinTheYawBoxOfItsRoughPose) {
   ASSERT_NO_FATAL_FAILURE(synthFitEvalCell(dir / "cell.yaml", dir));
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
+  expectTruthTurns(dir);
   EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
 }
 
@@ -220,6 +240,7 @@ TEST(FitCommand, FanucOnALinearTrack) {
   ASSERT_NO_FATAL_FAILURE(synthFitEvalCell(dir / "cell.yaml", dir, " --package-path " + fanuc.parent_path().string()));
   const nlohmann::json e = evalRobot(dir);
   expectAcceptance(e);
+  expectTruthTurns(dir);
   EXPECT_EQ(e.at("unobservable_joints"), nlohmann::json::array({"joint_6"}));
   EXPECT_LE(std::abs(e.at("joint_error_mm").at("per_joint").at("rail").get<double>()), 1.0);
 }
@@ -234,6 +255,7 @@ TEST(FitCommand, FanucOnALinearTrack) {
 TEST(FitCommand, DemoBehindAFenceFromOneStationFindsBaseYawAndWrist) {
   const fs::path dir = test::scratchDir();
   ASSERT_NO_FATAL_FAILURE(synthFitEval("demo_occluded", dir));
+  expectTruthTurns(dir);
   const nlohmann::json e = evalRobot(dir);
   EXPECT_LE(e.at("base_translation_error_mm").get<double>(), 2.0);
   EXPECT_LE(e.at("base_rotation_error_deg").get<double>(), 0.05);

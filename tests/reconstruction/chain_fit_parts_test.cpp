@@ -2,7 +2,8 @@
 // posed chain against central differences through forwardKinematics, the distance field against
 // brute force over the occupied voxels, voxel thinning against a direct count, the k-d tree against
 // a linear scan, the station occlusion map against a plane seen from a known station, the other
-// basin of a score curve against a flood fill.
+// basin of a score curve against a flood fill, whole turns of a multi-turn joint against trying
+// every turn.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -63,9 +64,47 @@ TEST(ChainModel, NormalRowsMatchFiniteDifferencesOfForwardKinematics) {
       // alone never moves it.
       const int g = groups.link_group[link];
       for (int j = 0; j < robot.dof(); ++j)
-        if (g != 0 && j > g - 1) EXPECT_EQ(row[6 + j], 0.0) << "link " << link << " joint " << j;
+        if (g != 0 && j > g - 1) {
+          EXPECT_EQ(row[6 + j], 0.0) << "link " << link << " joint " << j;
+        }
     }
   }
+}
+
+// The demo robot's wrist rolls (a4, a6) turn +-350 deg: 35 and -325 deg pose the links alike. The
+// turns chosen equal the nearest of q + k turns (k = -3..3) inside the limits, and the links stand
+// where they stood.
+TEST(ChainModel, NearestTurnsKeepThePoseAndComeNearestTheReference) {
+  const RobotModel robot = loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf");
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int moved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q(robot.dof()), ref(robot.dof());
+    for (int i = 0; i < robot.dof(); ++i) {
+      const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
+      q[i] = j.limits.lower + u(rng) * (j.limits.upper - j.limits.lower);
+      ref[i] = trial % 2 ? 0.0 : j.limits.lower + u(rng) * (j.limits.upper - j.limits.lower);
+    }
+    Eigen::VectorXd turned = q;
+    fit::nearestTurns(robot, ref, turned);
+    const auto before = forwardKinematics(robot, Eigen::Isometry3d::Identity(), q);
+    const auto after = forwardKinematics(robot, Eigen::Isometry3d::Identity(), turned);
+    for (std::size_t l = 0; l < before.size(); ++l) {
+      EXPECT_TRUE(before[l].isApprox(after[l], 1e-9)) << l;
+    }
+    for (int i = 0; i < robot.dof(); ++i) {
+      const Joint& j = robot.joints[std::size_t(robot.actuated_joints[std::size_t(i)])];
+      double best = q[i];
+      for (int k = -3; k <= 3; ++k) {
+        const double c = q[i] + 2.0 * M_PI * k;
+        if (c >= j.limits.lower && c <= j.limits.upper && std::abs(c - ref[i]) < std::abs(best - ref[i])) best = c;
+      }
+      EXPECT_NEAR(turned[i], best, 1e-9) << "trial " << trial << " joint " << i;
+      moved += std::abs(turned[i] - q[i]) > 1.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(moved, 50);  // the wrist rolls were turned often: the check above compared real moves
 }
 
 TEST(ScanDistanceField, EqualsBruteForceAtVoxelCentres) {
