@@ -45,5 +45,15 @@ TEST(DemoSummary, TwinLineAveragesTheMatchedHarnesses) {
             "radius error +2.0 %, centerline 0.30 radii (mean over 2)");
 }
 
+TEST(DemoSummary, TwinLineNamesTheJointsAWholeTurnOff) {
+  const Json eval = {{"fit", {{"robots", Json::array({{{"name", "r1"},
+                                                        {"joint_error_deg", {{"max", 0.009}}},
+                                                        {"base_translation_error_mm", 0.0},
+                                                        {"joint_turns_off", {{"joint_a4", -1}, {"joint_a6", -1}}}}})}}}};
+  EXPECT_EQ(demoTwinLine(Json::object(), eval),
+            "r1 fitted to 0.009 deg max joint error and 0.0 mm base, (a whole turn off: joint_a4 joint_a6), "
+            "0 harnesses (0 dynamic), 0 reconstructed");
+}
+
 }  // namespace
 }  // namespace twin::app

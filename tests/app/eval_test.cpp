@@ -239,6 +239,9 @@ TEST(TwinEval, FullReportHasEveryFigure) {
   EXPECT_NEAR(per["a5"].get<double>(), 10.0, 1e-9);
   EXPECT_NEAR(r1["joint_error_deg"]["median"].get<double>(), 7.5, 1e-9);
   EXPECT_NEAR(r1["joint_error_deg"]["max"].get<double>(), 20.0, 1e-9);
+  // Beyond the wrapped errors: a2 -179 for 179 and a3 170 for -170 lie a turn round the other
+  // way, a5 400 for 30 a turn on.
+  EXPECT_EQ(r1["joint_turns_off"], Json({{"a2", -1}, {"a3", 1}, {"a5", 1}}));
   EXPECT_EQ(r1["unobservable_joints"], Json({"a4", "a6"}));
   EXPECT_NEAR(r1["base_translation_error_mm"].get<double>(), 5.0, 1e-9);
   EXPECT_NEAR(r1["base_rotation_error_deg"].get<double>(), 2.0, 1e-9);

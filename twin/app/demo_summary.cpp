@@ -26,6 +26,13 @@ std::string demoTwinLine(const Json& twin, const Json& eval) {
     } else {
       line << " fitted, ";
     }
+    // A wrist a whole turn off is modulo-free in the figure above, but not for its dress pack.
+    const Json turns = r.value("joint_turns_off", Json::object());
+    if (turns.is_object() && !turns.empty()) {
+      line << "(a whole turn off:";
+      for (auto it = turns.begin(); it != turns.end(); ++it) line << ' ' << it.key();
+      line << "), ";
+    }
   }
   line << harnesses << " harnesses (" << dynamic << " dynamic), " << rebuilt << " reconstructed";
   double radius = 0.0, centre = 0.0;

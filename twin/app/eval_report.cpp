@@ -105,6 +105,17 @@ Json robotEntry(const RobotRecord& found, const fs::path& fit_file, const RobotR
   deg["per_joint"] = Json::object();
   for (const auto& [name, e] : stats.per_joint_deg) deg["per_joint"][name] = e;
   out["joint_error_deg"] = deg;
+  // The error above is modulo a turn, as the scan sees a joint; a multi-turn joint (a wrist roll of
+  // +-350 deg) fitted a whole turn away is still another robot state for its dress pack, which a
+  // simulation starting from it winds round the link. Whole turns between found and truth, beyond
+  // the wrapped error, per joint that has any.
+  Json turns = Json::object();
+  for (std::size_t k = 0; k < angular.size(); ++k) {
+    const double raw_deg = (angular[k].found_rad - angular[k].truth_rad) * kRadToDeg;
+    const long n = std::lround((raw_deg - stats.per_joint_deg[k].second) / 360.0);
+    if (n != 0) turns[angular[k].joint] = n;
+  }
+  out["joint_turns_off"] = turns;
   if (!linear_mm.empty()) {  // prismatic joints, if the robot has any
     std::vector<double> magnitudes;
     Json mm;
