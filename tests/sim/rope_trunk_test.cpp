@@ -58,10 +58,10 @@ std::vector<TrunkBranch> forearmTree(double branch_radius) {
   const V j(0, 0, 0), e0(-0.72, 0, 0), e1(0.88, 0, 0), e2(0, -1.0, 0);
   return {{line(e0, j), {0.016}}, {line(e1, j), {0.0165}}, {line(e2, j), {branch_radius}}};
 }
+const std::vector<V> kForearmClamps = {V(-0.725, 0, 0), V(0.886, 0, 0), V(0, -1.004, 0)};
 
 TEST(RopeTrunk, TheThickPathWinsOverALongerOneThroughAThinBranch) {
-  const std::vector<V> clamps = {V(-0.725, 0, 0), V(0.886, 0, 0), V(0, -1.004, 0)};
-  const RopeTrunk t = ropeTrunk(forearmTree(0.012), clamps);
+  const RopeTrunk t = ropeTrunk(forearmTree(0.012), kForearmClamps);
   ASSERT_TRUE(t.found);
   EXPECT_EQ(t.clamp_a, 0u);
   EXPECT_EQ(t.clamp_b, 1u);
@@ -72,14 +72,13 @@ TEST(RopeTrunk, TheThickPathWinsOverALongerOneThroughAThinBranch) {
 
 TEST(RopeTrunk, RadiiAlikeWithinTheFractionLeaveTheLongestPath) {
   // The branch 6 % thinner than the trunk: within the scatter of fitted radii, so the longest path.
-  const std::vector<V> clamps = {V(-0.725, 0, 0), V(0.886, 0, 0), V(0, -1.004, 0)};
-  const RopeTrunk t = ropeTrunk(forearmTree(0.015), clamps);
+  const RopeTrunk t = ropeTrunk(forearmTree(0.015), kForearmClamps);
   ASSERT_TRUE(t.found);
   EXPECT_EQ(t.clamp_a, 1u);
   EXPECT_EQ(t.clamp_b, 2u);
   EXPECT_NEAR(t.length_m, 1.88, 1e-9);
   // ... and a stricter fraction calls the branch thinner.
-  const RopeTrunk strict = ropeTrunk(forearmTree(0.015), clamps, 1e-4, 0.95);
+  const RopeTrunk strict = ropeTrunk(forearmTree(0.015), kForearmClamps, 1e-4, 0.95);
   EXPECT_EQ(strict.clamp_a, 0u);
   EXPECT_EQ(strict.clamp_b, 1u);
 }
