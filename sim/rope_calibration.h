@@ -19,11 +19,14 @@
 // calibration, 0.20-0.22 after. The 8-radii figures of earlier builds had two causes: (1) the
 // twin simulated a branched harness's first branch only, between its first and last clamps,
 // with the length of all branches (fixed: the trunk of sim/rope_trunk.h, length from the scanned
-// trunk through the clamps); (2) the segmentation splits the forearm tree (trunk c3-J-c4, branch
-// J-c5): its c3-J piece goes to the elbow loop's segment and a static one, so the twin has a
-// harness c4-c5 through J whose junction nothing holds up. That rope sags 17-18 radii below its
-// scan (8 after calibration makes it stiff and short): the sim-to-scan check is right to flag a
-// twin whose harness topology is wrong; the fix belongs to the segmentation.
+// trunk through the clamps); (2) the trunk was the longest clamp-to-clamp path, which on the
+// forearm tree (trunk c3-J-c4, 16 mm; branch J-c5, 12 mm) runs c4-J-c5, out along the branch:
+// that rope settled 8.9 radii from its scan (fixed: the thick path). 2026-12-13, `twin demo`: the
+// forearm tree's rope c3-J-c4 settles 1.27 radii from the scan (max 3.5), the elbow loop 0.03.
+// The forearm trunk as scanned is 1.547 m against the truth's 1.6 (3 % short, beyond
+// length_uncertainty; its junction lies 0.14 m along the trunk from the truth's): a rope that
+// short hangs higher than the harness did, the likely seat of the last radius (not measured).
+
 #pragma once
 
 #include <Eigen/Core>
