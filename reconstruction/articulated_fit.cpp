@@ -8,6 +8,7 @@
 
 #include "reconstruction/internal/chain_model.h"
 #include "reconstruction/link_surface_samples.h"
+#include "reconstruction/internal/scan_normals.h"
 #include "reconstruction/point_kd_tree.h"
 #include "twin/core/kinematics.h"
 #include "reconstruction/scan_distance_field.h"
@@ -382,6 +383,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     fs.station.push_back(near_station[i]);
   }
   out.scan_points_used = fs.points.size();
+  if (prm.refinement.min_normal_agreement > 0.0) fs.normals = fit::scanNormals(fs.points);
   {
     std::vector<Eigen::Vector3f> fine_f;
     for (const Eigen::Vector3d& p : fs.points) fine_f.push_back(p.cast<float>());
@@ -446,6 +448,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
       dense.points.push_back(p);
       dense.station.push_back(near_station[i]);
     }
+    if (prm.refinement.min_normal_agreement > 0.0) dense.normals = fit::scanNormals(dense.points);
     const ChainRefinement polisher(robot, fine_samples, dense);
     const Eigen::MatrixXd basis = out.base_yaw_observable ? Eigen::MatrixXd::Identity(6 + robot.dof(), 6 + robot.dof())
                                                           : withoutBaseTrade(robot, best->T_world_base, best->q);

@@ -82,7 +82,7 @@ struct ChainRefinement::Impl {
 
   // One linearization at the current state, trim d_max and kernel scale k.
   Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active, double d_max, double k,
-                    double m2s_weight, bool sparse_only) const {
+                    double m2s_weight, bool sparse_only, double min_agreement) const {
     const int n = 6 + robot.dof();
     const std::size_t nl = robot.links.size();
     std::vector<int> active_links;
@@ -126,6 +126,8 @@ struct ChainRefinement::Impl {
             if (nw.isZero()) continue;
             const std::int32_t st = scan.station[item];
             if (st >= 0 && nw.dot(scan.stations[std::size_t(st)] - p) <= 0.0) continue;  // back face
+            if (!scan.normals.empty() && !scan.normals[item].isZero() &&
+                std::abs(scan.normals[item].dot(nw)) < min_agreement) continue;
             x = T * best.point;
             r = nw.dot(p - x);
             fit::addNormalRow(chain, link, x, nw, row);
@@ -171,6 +173,8 @@ ChainRefinement::ChainRefinement(const RobotModel& robot, const LinkSurfaceSampl
     : impl_(std::make_unique<Impl>(robot, samples, scan)) {
   if (samples.links.size() != robot.links.size()) throw InternalError("ChainRefinement: samples of another robot");
   if (scan.station.size() != scan.points.size()) throw InternalError("ChainRefinement: one station per point");
+  if (!scan.normals.empty() && scan.normals.size() != scan.points.size())
+    throw InternalError("ChainRefinement: one normal per point");
   if (!scan.sparse.empty() && scan.sparse.size() != scan.points.size())
     throw InternalError("ChainRefinement: one sparse flag per point");
 }
@@ -213,7 +217,7 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
     for (int it = 0; it < cap; ++it) {
       const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
       const bool sparse_only = !impl_->scan.sparse.empty() && d_max > prm.sparse_above_m;
-      last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight, sparse_only);
+      last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight, sparse_only, prm.min_normal_agreement);
       ++out.iterations;
       if (!any_free || last.weight <= 0.0) {
         level_converged = true;

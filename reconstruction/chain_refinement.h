@@ -5,7 +5,10 @@
 // Two point-to-plane terms, both with the model's surface normal n:
 //  - scan-to-model: each scan point p and its closest point c on the posed link triangles,
 //    r = n . (p - c). Kept only when the triangle faces the station that measured p (a scanner sees
-//    only the front of a link, so a match on a back face is a wrong match);
+//    only the front of a link, so a match on a back face is a wrong match), and, when the scan
+//    has normals, only when the point's normal agrees with the face's (|n_p . n| >=
+//    min_normal_agreement): the floor or table around a link's foot lies within the trim of its
+//    side faces, and on the Panda's those points turned the base 0.03 deg;
 //  - model-to-scan: each link sample x that faces some station and its nearest scan point p,
 //    r = n . (x - p), weighted lower: it keeps a link from sliding off its data where few scan points
 //    choose it, while the unseen back never enters.
@@ -54,6 +57,9 @@ struct RefinementParams {
   double damping_floor = 1e-3;
   double observability_floor = 0.01;
   double sparse_above_m = 0.015;  // trims wider than this use only FitScan::sparse points
+  // |n_scan . n_model| below this: not a match (0: off). 0.5 (60 deg) keeps a point on an edge,
+  // whose normal mixes two faces (45 deg to each), and on a surface at 2 mm noise (a few deg).
+  double min_normal_agreement = 0.5;
 };
 
 // The scan as the refinement sees it: thinned points near the robot, which station measured each.
@@ -64,6 +70,8 @@ struct FitScan {
   // Points of a coarser thinning (1 = kept), used while the trim is wide: early iterations only
   // need the shape, and they are most of the iterations. Empty: every point at every level.
   std::vector<std::uint8_t> sparse;
+  // Surface normal at each point (PCA of its neighbours; zero where none), or empty: no check.
+  std::vector<Eigen::Vector3d> normals;
 };
 
 struct LinkResidual {

@@ -1,7 +1,7 @@
 // The building blocks of the articulated fit against independent oracles: the residual rows of the
 // posed chain against central differences through forwardKinematics, the distance field against
 // brute force over the occupied voxels, voxel thinning against a direct count, the k-d tree against
-// a linear scan, the station occlusion map against a plane seen from a known station, the other
+// a linear scan, scan normals against a tilted plane, a sphere and a line, the station occlusion map against a plane seen from a known station, the other
 // basin of a score curve against a flood fill, whole turns of a multi-turn joint against trying
 // every turn.
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include <set>
 
 #include "reconstruction/internal/chain_model.h"
+#include "reconstruction/internal/scan_normals.h"
 #include "reconstruction/internal/score_curve_minima.h"
 #include "reconstruction/point_kd_tree.h"
 #include "reconstruction/scan_distance_field.h"
@@ -105,6 +106,39 @@ TEST(ChainModel, NearestTurnsKeepThePoseAndComeNearestTheReference) {
     }
   }
   EXPECT_GT(moved, 50);  // the wrist rolls were turned often: the check above compared real moves
+}
+
+// Normals against the analytic ones: a tilted plane and a sphere sampled at 1 cm with 1 mm of
+// noise, and a line, which spans no surface.
+TEST(ScanNormals, PlaneAndSphereGiveTheirAnalyticNormalsALineNone) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  std::vector<Eigen::Vector3d> pts;
+  const Eigen::Vector3d plane_n = Eigen::Vector3d(-0.3, 0.2, 1.0).normalized();
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) {
+      const double x = 0.01 * i, y = 0.01 * j;
+      pts.emplace_back(x, y, 0.3 * x - 0.2 * y + noise(rng));
+    }
+  const std::size_t sphere_from = pts.size();
+  const Eigen::Vector3d centre(2.0, 0.0, 0.0);
+  const double radius = 0.2;
+  const int m = 2000;  // a Fibonacci lattice: even spacing (about 1 cm), no crowded poles
+  for (int k = 0; k < m; ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / m, ph = k * M_PI * (3.0 - std::sqrt(5.0));
+    const Eigen::Vector3d u(std::sqrt(1.0 - z * z) * std::cos(ph), std::sqrt(1.0 - z * z) * std::sin(ph), z);
+    pts.push_back(centre + (radius + noise(rng)) * u);
+  }
+  const std::size_t line_from = pts.size();
+  for (int i = 0; i < 40; ++i) pts.emplace_back(-2.0 + 0.01 * i, 1.0, 1.0);
+  const std::vector<Eigen::Vector3d> n = fit::scanNormals(pts);
+  ASSERT_EQ(n.size(), pts.size());
+  const double tol = std::cos(10.0 * M_PI / 180.0);
+  for (std::size_t i = 0; i < sphere_from; ++i) EXPECT_GT(std::abs(n[i].dot(plane_n)), tol) << i;
+  for (std::size_t i = sphere_from; i < line_from; ++i) {
+    EXPECT_GT(std::abs(n[i].dot((pts[i] - centre).normalized())), tol) << i;
+  }
+  for (std::size_t i = line_from; i < pts.size(); ++i) EXPECT_TRUE(n[i].isZero()) << i;
 }
 
 TEST(ScanDistanceField, EqualsBruteForceAtVoxelCentres) {
