@@ -107,12 +107,10 @@ void nearestTurns(const RobotModel& robot, const Eigen::VectorXd& reference, Eig
       hi = std::numeric_limits<double>::infinity();
     }
     const double nearest = reference[i] + std::remainder(q[i] - reference[i], turn);
-    // The candidates q + k turns inside the limits, nearest the reference first.
+    // q itself (inside the limits) or a nearer one of its turns that is inside them too.
     double best = q[i];
-    for (const double c : {nearest, nearest - turn, nearest + turn}) {
-      if (c < lo || c > hi) continue;
-      if (std::abs(c - reference[i]) < std::abs(best - reference[i]) || best < lo || best > hi) best = c;
-    }
+    for (const double c : {nearest, nearest - turn, nearest + turn})
+      if (c >= lo && c <= hi && std::abs(c - reference[i]) < std::abs(best - reference[i])) best = c;
     q[i] = best;
   }
 }

@@ -110,10 +110,10 @@ Json robotEntry(const RobotRecord& found, const fs::path& fit_file, const RobotR
   // simulation starting from it winds round the link. Whole turns between found and truth, beyond
   // the wrapped error, per joint that has any.
   Json turns = Json::object();
-  for (std::size_t k = 0; k < angular.size(); ++k) {
-    const double raw_deg = (angular[k].found_rad - angular[k].truth_rad) * kRadToDeg;
-    const long n = std::lround((raw_deg - stats.per_joint_deg[k].second) / 360.0);
-    if (n != 0) turns[angular[k].joint] = n;
+  for (const JointComparison& j : angular) {
+    const double raw_deg = (j.found_rad - j.truth_rad) * kRadToDeg;
+    const long n = std::lround((raw_deg - wrapAngleDeg(raw_deg)) / 360.0);
+    if (n != 0) turns[j.joint] = n;
   }
   out["joint_turns_off"] = turns;
   if (!linear_mm.empty()) {  // prismatic joints, if the robot has any
