@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "collision/internal/collision_scene_impl.h"
+#include "collision/internal/surface_samples.h"
 #include "twin/core/kinematics.h"
 
 namespace twin {
@@ -23,35 +24,14 @@ std::shared_ptr<Bvh> makeBvh(const Mesh& mesh) {
   return bvh;
 }
 
-// Barycentric grid samples on every triangle, edges split to at most `spacing`; any point of a
-// triangle is within (longest sub-edge) / sqrt(3) of a grid vertex.
-void surfaceSamples(const Mesh& mesh, double spacing, std::vector<Eigen::Vector3d>& out, double& gap) {
-  gap = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d a = mesh.vertices[std::size_t(t[0])], b = mesh.vertices[std::size_t(t[1])],
-                          c = mesh.vertices[std::size_t(t[2])];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int n = std::max(1, int(std::ceil(longest / spacing)));
-    gap = std::max(gap, longest / double(n) / std::sqrt(3.0));
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; i + j <= n; ++j) {
-        const double u = double(i) / n, v = double(j) / n;
-        out.push_back(a + u * (b - a) + v * (c - a));
-      }
-    }
-  }
-  std::sort(out.begin(), out.end(), [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
-    return std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3);
-  });
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-}
-
 RigidGeometry makeGeometry(Mesh mesh, double spacing) {
   RigidGeometry g;
   g.mesh = std::move(mesh);
   g.bvh = makeBvh(g.mesh);
   g.points = MeshPointDistance(g.mesh);
-  surfaceSamples(g.mesh, spacing, g.samples, g.sample_gap);
+  SurfaceSamples samples = surfaceSamples(g.mesh, spacing);
+  g.samples = std::move(samples.points);
+  g.sample_gap = samples.gap;
   const Eigen::AlignedBox3d box = g.mesh.bounds();
   g.centre = box.center();
   for (const auto& v : g.mesh.vertices) g.radius = std::max(g.radius, (v - g.centre).norm());
