@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -16,10 +18,14 @@ inline std::filesystem::path sharedDir() { return TWIN_SHARED_DIR; }
 inline std::filesystem::path sharedAssets() { return sharedDir() / "assets"; }
 inline std::filesystem::path twinBinary() { return TWIN_BINARY; }
 
-// A fresh empty folder under the build tree's testing area, unique per test.
+// A fresh empty folder in the temporary directory, unique per test and per build tree: two build
+// trees' suites running at once (a Release and a sanitizer build, two checkouts) shared the
+// folder of a test they both ran, and one removed the other's inputs mid-run.
 inline std::filesystem::path scratchDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / "twin_tests" /
+  char tree[17];
+  std::snprintf(tree, sizeof tree, "%08zx", std::hash<std::string>{}(TWIN_BINARY) & 0xffffffffu);
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "twin_tests" / tree /
                               (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
