@@ -62,9 +62,21 @@ struct ChainRefinement::Impl {
   const FitScan& scan;
   std::unique_ptr<PointKdTree> scan_tree;
   std::vector<LinkSurface> surfaces;
+  // Per scan point, the link and triangle it matched at the last linearization (-1: none). The
+  // chain moves little from one linearization to the next, so that triangle's distance bounds the
+  // search from the start and the trees prune nearly every box. The answer is the one a search
+  // from d_max gives: every bound stays at or above the true nearest distance. Written only by the
+  // item's own block, so the same with any thread count.
+  mutable std::vector<std::int32_t> warm_link, warm_triangle;
+  // Likewise per link sample, the scan point it matched last (-1: none).
+  mutable std::vector<std::vector<std::int64_t>> warm_point;
 
   Impl(const RobotModel& r, const LinkSurfaceSamples& s, const FitScan& sc) : robot(r), samples(s), scan(sc) {
     scan_tree = std::make_unique<PointKdTree>(scan.points);
+    warm_link.assign(scan.points.size(), -1);
+    warm_triangle.assign(scan.points.size(), -1);
+    warm_point.resize(samples.links.size());
+    for (std::size_t l = 0; l < samples.links.size(); ++l) warm_point[l].assign(samples.links[l].size(), -1);
     surfaces.resize(robot.links.size());
     for (std::size_t l = 0; l < robot.links.size(); ++l) {
       const Mesh& mesh = linkSurfaceMesh(robot, l);
@@ -115,10 +127,19 @@ struct ChainRefinement::Impl {
             const Eigen::Vector3d& p = scan.points[item];
             SurfaceNearest best;
             best.distance = d_max;
+            const std::int32_t wl = warm_link[item];
+            if (wl >= 0 && active[std::size_t(wl)] && surfaces[std::size_t(wl)].tree) {
+              // Widened by a relative 1e-12 so that rounding in the trees' squared bound cannot
+              // lose the warm triangle itself.
+              const double dw = surfaces[std::size_t(wl)].tree->distanceToTriangle(warm_triangle[item], T_link_world[std::size_t(wl)] * p);
+              best.distance = std::min(d_max, dw * (1.0 + 1e-12) + 1e-300);
+            }
             for (int l : active_links) {
               const SurfaceNearest s = surfaces[std::size_t(l)].tree->nearest(T_link_world[std::size_t(l)] * p, best.distance);
               if (s.triangle >= 0 && s.distance <= best.distance) best = s;
             }
+            warm_link[item] = best.triangle >= 0 ? best.tag : -1;
+            warm_triangle[item] = best.triangle;
             if (best.triangle < 0) continue;
             link = best.tag;
             const Eigen::Isometry3d& T = chain.T_world_links[std::size_t(link)];
@@ -139,7 +160,10 @@ struct ChainRefinement::Impl {
             x = T * ls.points[i];
             nw = T.linear() * ls.normals[i];
             if (!facesAny(nw, x, scan.stations)) continue;
-            const PointNearest pn = scan_tree->nearest(x, d_max);
+            std::int64_t& warm = warm_point[std::size_t(l)][i];
+            const double bound = warm >= 0 ? std::min(d_max, (x - scan.points[std::size_t(warm)]).norm() * (1.0 + 1e-12) + 1e-300) : d_max;
+            const PointNearest pn = scan_tree->nearest(x, bound);
+            warm = pn.index;
             if (pn.index < 0) continue;
             link = l;
             r = nw.dot(x - scan.points[std::size_t(pn.index)]);

@@ -77,6 +77,12 @@ void TriangleDistanceTree::build(std::int32_t node, std::int32_t first, std::int
   build(left + 1, first + half, count - half);
 }
 
+double TriangleDistanceTree::distanceToTriangle(std::int32_t triangle, const Eigen::Vector3d& p) const {
+  const Eigen::Vector3i& tri = triangles_.at(std::size_t(triangle));
+  return (closestPointOnTriangle(p, vertices_[std::size_t(tri[0])], vertices_[std::size_t(tri[1])],
+                                 vertices_[std::size_t(tri[2])]) - p).norm();
+}
+
 SurfaceNearest TriangleDistanceTree::nearest(const Eigen::Vector3d& p, double max_distance,
                                              std::int32_t only_tag) const {
   SurfaceNearest best;

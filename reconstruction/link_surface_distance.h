@@ -32,6 +32,10 @@ class TriangleDistanceTree {
   SurfaceNearest nearest(const Eigen::Vector3d& p, double max_distance = std::numeric_limits<double>::infinity(),
                          std::int32_t only_tag = -1) const;
 
+  // Distance from p to one triangle (index as in SurfaceNearest::triangle), computed as nearest()
+  // computes it.
+  double distanceToTriangle(std::int32_t triangle, const Eigen::Vector3d& p) const;
+
   std::size_t triangleCount() const { return triangles_.size(); }
 
  private:
