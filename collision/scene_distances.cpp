@@ -284,30 +284,39 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   if (!rope && best.clearance <= geometry[std::size_t(object)].sample_gap) {
     const RigidGeometry& g = geometry[std::size_t(object)];
     const Eigen::Isometry3d T_inv = T_world[std::size_t(object)].inverse();
-    // Inside-or-not (MeshPointDistance::inside: ray crossings, the winding number where they
-    // disagree) is asked of the candidates from the farthest from the surface inward, and the
-    // first one inside is the deepest.
-    struct Near {
-      double distance;
-      std::uint32_t index;
-      Eigen::Vector3d local, on_mesh;
-    };
-    std::vector<Near> near;
+    // The deepest candidate inside (MeshPointDistance::inside: ray crossings, the winding number
+    // where they disagree). A point is no farther from the surface than from a sample on it, so
+    // lb + gap bounds its depth: candidates go from the largest bound down, inside-or-not is asked
+    // only of one deeper than the deepest inside so far, and once the bound falls below that depth
+    // none of the rest can be deeper. Ties go to the lower point index.
+    std::vector<std::pair<double, std::uint32_t>> by_reach;
     for (const auto& [lb, index] : candidates) {
       if (lb > g.sample_gap) break;
+      by_reach.emplace_back(lb + g.sample_gap, index);
+    }
+    std::sort(by_reach.begin(), by_reach.end(), [](const auto& l, const auto& r) {
+      return l.first != r.first ? l.first > r.first : l.second < r.second;
+    });
+    bool inside = false;
+    double deepest = 0.0;
+    std::uint32_t deepest_index = 0;
+    Eigen::Vector3d deepest_on_mesh = Eigen::Vector3d::Zero();
+    for (const auto& [reach, index] : by_reach) {
+      if (inside && reach + 1e-9 < deepest) break;  // 1e-9: rounding between the world and link frames
       const Eigen::Vector3d local = T_inv * field.points()[index].cast<double>();
       const MeshPointHit hit = g.points.closest(local, 2.0 * g.sample_gap + 1e-9);
-      if (hit.triangle >= 0 && hit.distance > 0.0) near.push_back({hit.distance, index, local, hit.point});
+      if (hit.triangle < 0 || !(hit.distance > 0.0)) continue;
+      const bool deeper = !inside || hit.distance > deepest || (hit.distance == deepest && index < deepest_index);
+      if (!deeper || !g.points.inside(local)) continue;
+      inside = true;
+      deepest = hit.distance;
+      deepest_index = index;
+      deepest_on_mesh = hit.point;
     }
-    std::sort(near.begin(), near.end(), [](const Near& l, const Near& r) {
-      return l.distance != r.distance ? l.distance > r.distance : l.index < r.index;
-    });
-    for (const Near& c : near) {
-      if (!g.points.inside(c.local)) continue;
-      best.clearance = -c.distance;
-      best.witness_a = T_world[std::size_t(object)] * c.on_mesh;
-      best.witness_b = field.points()[c.index].cast<double>();
-      break;
+    if (inside) {
+      best.clearance = -deepest;
+      best.witness_a = T_world[std::size_t(object)] * deepest_on_mesh;
+      best.witness_b = field.points()[deepest_index].cast<double>();
     }
   }
   best.lower_bound = best.clearance;
