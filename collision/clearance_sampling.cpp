@@ -188,9 +188,9 @@ void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double 
         ++out.skipped;
         continue;
       }
-      // Refreshes measure mesh pairs exactly (cheap enough); environment pairs stay at the field.
-      const double ask = pair.b == kEnvironmentObject || !refresh ? exact_below : kInf;
-      const PairClearance c = scene.clearance(int(p), DistanceMethod::kFast, ask);
+      // Refreshes estimate mesh pairs (to a few per cent, CollisionScene::clearance); environment
+      // pairs stay at the field.
+      const PairClearance c = scene.clearance(int(p), DistanceMethod::kFast, exact_below, refresh && pair.b != kEnvironmentObject);
       ++out.measurements;
       record(out, p, c, t);
       last_bound[p] = c.lower_bound;

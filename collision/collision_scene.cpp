@@ -24,14 +24,15 @@ std::shared_ptr<Bvh> makeBvh(const Mesh& mesh) {
   return bvh;
 }
 
-RigidGeometry makeGeometry(Mesh mesh, double spacing) {
+RigidGeometry makeGeometry(Mesh mesh, const SceneParams& params) {
   RigidGeometry g;
   g.mesh = std::move(mesh);
   g.bvh = makeBvh(g.mesh);
   g.points = MeshPointDistance(g.mesh);
-  SurfaceSamples samples = surfaceSamples(g.mesh, spacing);
+  SurfaceSamples samples = surfaceSamples(g.mesh, params.surface_sample_m);
   g.samples = std::move(samples.points);
   g.sample_gap = samples.gap;
+  g.clusters = clusterSamples(g.samples, params.sample_cluster_m);
   const Eigen::AlignedBox3d box = g.mesh.bounds();
   g.centre = box.center();
   for (const auto& v : g.mesh.vertices) g.radius = std::max(g.radius, (v - g.centre).norm());
@@ -73,7 +74,7 @@ CollisionScene::CollisionScene(SceneDescription description, const EnvironmentDi
       o.link = int(l);
       link_object[r][l] = int(m.objects.size());
       m.objects.push_back(o);
-      m.geometry.push_back(makeGeometry(link.collision.mesh, params.surface_sample_m));
+      m.geometry.push_back(makeGeometry(link.collision.mesh, m.params));
       m.T_link_object.push_back(Eigen::Isometry3d::Identity());
     }
   }
@@ -89,7 +90,7 @@ CollisionScene::CollisionScene(SceneDescription description, const EnvironmentDi
     o.link = link;
     o.attached = int(i);
     m.objects.push_back(o);
-    m.geometry.push_back(makeGeometry(a.mesh.transformed(a.T_link_mesh), params.surface_sample_m));
+    m.geometry.push_back(makeGeometry(a.mesh.transformed(a.T_link_mesh), m.params));
     m.T_link_object.push_back(Eigen::Isometry3d::Identity());
   }
   for (std::size_t i = 0; i < m.desc.ropes.size(); ++i) {
@@ -321,19 +322,21 @@ const std::vector<Eigen::Vector3d>& CollisionScene::ropeNodes(int rope) const {
   return impl_->state.rope_nodes.at(std::size_t(rope));
 }
 
-PairClearance CollisionScene::clearance(int pair, DistanceMethod method, double exact_below) const {
+PairClearance CollisionScene::clearance(int pair, DistanceMethod method, double exact_below, bool estimate) const {
   const Impl& m = *impl_;
   const ObjectPair& p = m.pairs.at(std::size_t(pair));
   if (p.b == kEnvironmentObject) return m.againstEnvironment(p.a, method, exact_below);
   const bool rope_a = m.objects[std::size_t(p.a)].rope >= 0, rope_b = m.objects[std::size_t(p.b)].rope >= 0;
   if (rope_a && rope_b) return m.ropeRope(p.a, p.b);
-  if (rope_a) return m.ropeMesh(p.a, p.b, exact_below);
+  // A rope's capsules against a mesh are cheap enough to measure exactly for an estimate.
+  const double rope_exact_below = estimate ? std::numeric_limits<double>::infinity() : exact_below;
+  if (rope_a) return m.ropeMesh(p.a, p.b, rope_exact_below);
   if (rope_b) {
-    PairClearance c = m.ropeMesh(p.b, p.a, exact_below);
+    PairClearance c = m.ropeMesh(p.b, p.a, rope_exact_below);
     std::swap(c.witness_a, c.witness_b);
     return c;
   }
-  return m.meshMesh(p.a, p.b, exact_below);
+  return m.meshMesh(p.a, p.b, exact_below, estimate);
 }
 
 }  // namespace twin

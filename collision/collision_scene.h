@@ -113,8 +113,15 @@ enum class DistanceMethod {
   kExact,  // environment through the k-d tree only (the --exhaustive reference)
 };
 
+// How far above the truth an estimated mesh-pair clearance may be (CollisionScene::clearance):
+// estimate / (1 + this) is its lower bound.
+constexpr double kEstimateRelativeError = 0.05;
+
 struct SceneParams {
   double surface_sample_m = 0.015;  // spacing of the surface samples looked up in the distance field
+  // Pitch of the grid that groups the samples into clusters, each ruled out at once when the field
+  // puts its centre far enough (a large link far from the scan costs a few lookups, not thousands).
+  double sample_cluster_m = 0.06;
 };
 
 // Where the robots stand when a span of motion starts (for CollisionScene::pointSpeedBound).
@@ -152,8 +159,10 @@ class CollisionScene {
   const SceneState& state() const;
 
   // Clearance of pairs()[pair] in the current state. Exact when it is below `exact_below`; above,
-  // it may be a lower bound (PairClearance::exact false).
-  PairClearance clearance(int pair, DistanceMethod method, double exact_below) const;
+  // it may be a lower bound (PairClearance::exact false). With `estimate`, a mesh pair above it
+  // still gets a distance good to kEstimateRelativeError (FCL's traversal pruned to that relative
+  // error) instead of its bounding spheres' gap: what a clearance timeline plots.
+  PairClearance clearance(int pair, DistanceMethod method, double exact_below, bool estimate = false) const;
 
   // Upper bound on the speed of any point of `object` when every actuated joint of robot r moves
   // at most joint_speed[r][i] (rad/s or m/s) and every rope node at most rope_node_speed (m/s):

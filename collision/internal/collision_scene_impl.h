@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "collision/collision_scene.h"
+#include "collision/internal/surface_samples.h"
 #include "collision/mesh_point_distance.h"
 
 namespace twin {
@@ -22,12 +23,21 @@ struct RigidGeometry {
   Mesh mesh;
   std::shared_ptr<Bvh> bvh;
   MeshPointDistance points;
-  std::vector<Eigen::Vector3d> samples;  // surface samples
+  std::vector<Eigen::Vector3d> samples;  // surface samples, cluster by cluster
   double sample_gap = 0.0;               // every surface point is this close to a sample
+  std::vector<SampleCluster> clusters;   // of `samples` (surface_samples.h)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;  // about centre
 };
 
+// A pair farther than asked to measure: an estimate and a guaranteed lower bound.
+inline PairClearance notMeasured(double estimate, double lower_bound) {
+  PairClearance c;
+  c.exact = false;
+  c.clearance = estimate;
+  c.lower_bound = lower_bound;
+  return c;
+}
 
 struct CollisionScene::Impl {
   SceneDescription desc;
@@ -48,7 +58,7 @@ struct CollisionScene::Impl {
   std::pair<int, int> key(int a, int b) const { return a < b ? std::make_pair(a, b) : std::make_pair(b, a); }
   bool isAllowed(int a, int b) const { return allowed.count(key(a, b)) > 0; }
 
-  PairClearance meshMesh(int a, int b, double exact_below) const;
+  PairClearance meshMesh(int a, int b, double exact_below, bool estimate) const;
   PairClearance ropeMesh(int rope_obj, int mesh_obj, double exact_below) const;
   PairClearance ropeRope(int a, int b) const;
   PairClearance againstEnvironment(int object, DistanceMethod method, double exact_below) const;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <Eigen/Geometry>
 #include <stdexcept>
 
 namespace twin {
@@ -96,6 +98,41 @@ SurfaceSamples surfaceSamples(const Mesh& mesh, double spacing) {
   }
   sortUnique(out.points);
   return out;
+}
+
+std::vector<SampleCluster> clusterSamples(std::vector<Eigen::Vector3d>& points, double cell) {
+  if (!(cell > 0.0)) throw std::invalid_argument("clusterSamples: cell must be > 0");
+  std::vector<SampleCluster> clusters;
+  if (points.empty()) return clusters;
+  Eigen::AlignedBox3d box;
+  for (const auto& p : points) box.extend(p);
+  using Key = std::array<std::int64_t, 3>;
+  std::vector<std::pair<Key, std::uint32_t>> keyed;
+  keyed.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d u = (points[i] - box.min()) / cell;
+    keyed.push_back({{std::int64_t(std::floor(u.x())), std::int64_t(std::floor(u.y())), std::int64_t(std::floor(u.z()))}, std::uint32_t(i)});
+  }
+  std::sort(keyed.begin(), keyed.end());  // by cell, then by the original index
+  std::vector<Eigen::Vector3d> sorted;
+  sorted.reserve(points.size());
+  for (std::size_t i = 0; i < keyed.size();) {
+    std::size_t j = i;
+    Eigen::AlignedBox3d cluster_box;
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) cluster_box.extend(points[keyed[j++].second]);
+    SampleCluster c;
+    c.centre = cluster_box.center();
+    c.begin = std::uint32_t(sorted.size());
+    for (std::size_t k = i; k < j; ++k) {
+      sorted.push_back(points[keyed[k].second]);
+      c.radius = std::max(c.radius, (sorted.back() - c.centre).norm());
+    }
+    c.end = std::uint32_t(sorted.size());
+    clusters.push_back(c);
+    i = j;
+  }
+  points = std::move(sorted);
+  return clusters;
 }
 
 }  // namespace twin

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "twin/core/mesh.h"
@@ -34,5 +35,18 @@ struct SurfaceSamples {
 
 // spacing > 0 (m).
 SurfaceSamples surfaceSamples(const Mesh& mesh, double spacing);
+
+// Samples grouped by the cells of a grid of pitch `cell` in the object's frame, so that a query
+// can rule out a whole group at once: every sample of a cluster lies within `radius` of its
+// centre, so one that is farther than radius + t from everything holds no sample nearer than t.
+struct SampleCluster {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // of the samples' bounding box
+  double radius = 0.0;                               // the farthest sample from the centre
+  std::uint32_t begin = 0, end = 0;                  // the samples [begin, end) of the reordered list
+};
+
+// Reorders `points` cluster by cluster (cells in lexicographic order, points within a cell as they
+// came) and returns the clusters in that order. cell > 0 (m).
+std::vector<SampleCluster> clusterSamples(std::vector<Eigen::Vector3d>& points, double cell);
 
 }  // namespace twin

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 #include "twin/core/mesh_primitives.h"
@@ -86,6 +89,51 @@ TEST(SurfaceSamples, SpacingMustBePositive) {
   EXPECT_THROW(surfaceSamples(box, 0.0), std::invalid_argument);
   EXPECT_THROW(surfaceSamples(box, -1.0), std::invalid_argument);
   EXPECT_THROW(surfaceSamples(box, std::nan("")), std::invalid_argument);
+}
+
+// Against brute force: the clusters partition the samples (same points, contiguous ranges in
+// order), each holds exactly the samples of one grid cell, and every sample lies within its
+// cluster's radius of the centre.
+TEST(SampleClusters, PartitionTheSamplesByGridCellWithinTheirRadius) {
+  const Mesh cyl = makeCylinder(0.08, 0.6, 32);
+  const std::vector<Eigen::Vector3d> original = surfaceSamples(cyl, 0.015).points;
+  std::vector<Eigen::Vector3d> points = original;
+  const double cell = 0.05;
+  const std::vector<SampleCluster> clusters = clusterSamples(points, cell);
+  ASSERT_EQ(points.size(), original.size());
+  std::vector<Eigen::Vector3d> a = points, b = original;
+  auto lex = [](const Eigen::Vector3d& l, const Eigen::Vector3d& r) {
+    return std::lexicographical_compare(l.data(), l.data() + 3, r.data(), r.data() + 3);
+  };
+  std::sort(a.begin(), a.end(), lex);
+  std::sort(b.begin(), b.end(), lex);
+  EXPECT_EQ(a, b);
+  Eigen::Vector3d lo = original.front();
+  for (const auto& p : original) lo = lo.cwiseMin(p);
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d u = (p - lo) / cell;
+    return std::array<long, 3>{long(std::floor(u.x())), long(std::floor(u.y())), long(std::floor(u.z()))};
+  };
+  ASSERT_FALSE(clusters.empty());
+  EXPECT_EQ(clusters.front().begin, 0u);
+  EXPECT_EQ(clusters.back().end, points.size());
+  std::set<std::array<long, 3>> seen;
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    const SampleCluster& c = clusters[k];
+    ASSERT_LT(c.begin, c.end);
+    if (k > 0) EXPECT_EQ(c.begin, clusters[k - 1].end);
+    const auto key = cellOf(points[c.begin]);
+    EXPECT_TRUE(seen.insert(key).second) << "cell split over two clusters";
+    double farthest = 0.0;
+    for (std::uint32_t i = c.begin; i < c.end; ++i) {
+      EXPECT_EQ(cellOf(points[i]), key);
+      farthest = std::max(farthest, (points[i] - c.centre).norm());
+    }
+    EXPECT_NEAR(c.radius, farthest, 1e-12);
+    EXPECT_LE(c.radius, 0.5 * std::sqrt(3.0) * cell + 1e-12);  // half the cell's diagonal
+  }
+  EXPECT_GT(clusters.size(), 10u);
+  EXPECT_THROW(clusterSamples(points, 0.0), std::invalid_argument);
 }
 
 }  // namespace
