@@ -172,25 +172,29 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     }
     if (lower > exact_below) return notMeasured(estimate, lower);
     // The field is only good to a voxel diagonal: the k-d tree tightens the bound to the sample
-    // offsets, looking only at the samples the field cannot rule out.
-    // Samples in order of their field bound, so that once one is near, the others the field puts
-    // farther than it (no nearer point, no tighter bound) are never searched. Their nearest_d stays
-    // infinite, and rightly so below: their balls of radius upper + o_i hold no point.
+    // offsets, looking only at the samples the field cannot rule out. The sample the field puts
+    // nearest goes first, so that U is small from the start: then a sample whose field bound is
+    // above min(exact_below, U) is never searched (no nearer point, no tighter bound). Its
+    // nearest_d stays infinite, and rightly so below: its ball of radius U + o_i holds no point.
+    // The rest in index order (the bound only shrinks; no order is needed for exactness).
     nearest_d.assign(x.size(), kInf);
-    std::vector<std::pair<double, std::uint32_t>> order;  // (f_i - o_i, i)
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (field_value[i] - err - offset[i] <= exact_below) order.emplace_back(field_value[i] - offset[i], std::uint32_t(i));
-    }
-    std::sort(order.begin(), order.end());
     double tight = kInf;
-    for (const auto& [bound, i] : order) {
-      if (bound - err > std::min(exact_below, upper)) break;
+    auto search = [&](std::size_t i) {
+      if (field_value[i] - err - offset[i] > std::min(exact_below, upper)) return;
       // Nothing within min(exact_below, U) + o_i: the sample's ball below holds no point either.
       const EnvironmentPoint n = field.nearest(x[i], std::min(exact_below, upper) + offset[i]);
-      if (!n.found) continue;
+      if (!n.found) return;
       nearest_d[i] = n.distance;
       upper = std::min(upper, n.distance - radius_of[i]);
       tight = std::min(tight, n.distance - offset[i]);
+    };
+    std::size_t first = 0;
+    for (std::size_t i = 1; i < x.size(); ++i) {
+      if (field_value[i] - offset[i] < field_value[first] - offset[first]) first = i;
+    }
+    search(first);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (i != first) search(i);
     }
     if (!(tight <= exact_below)) return notMeasured(std::min(estimate, upper), std::min(tight, exact_below));
   } else {
