@@ -3,9 +3,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "collision/environment_distance_field.h"
+#include "test_paths.h"
 #include "twin/core/error.h"
 #include "twin/core/robot_loader.h"
 
@@ -53,6 +59,48 @@ inline void addBoxSurface(std::vector<Eigen::Vector3f>& out, const Eigen::Vector
   addSheet(out, lo + ey, ex, ez, spacing);
   addSheet(out, lo, ex, ey, spacing);
   addSheet(out, lo + ez, ex, ey, spacing);
+}
+
+// Points on the faces of a box of `size` centred at `centre`, turned by yaw about z.
+inline void addTurnedBox(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3d& centre, const Eigen::Vector3d& size,
+                         double yaw_deg, double spacing) {
+  std::vector<Eigen::Vector3f> local;
+  addBoxSurface(local, -size / 2, size / 2, spacing);
+  const Eigen::Isometry3d T = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
+  for (const auto& p : local) out.push_back((T * p.cast<double>()).cast<float>());
+}
+
+// scenarios/demo/cell.yaml's fixture_table (1.2 x 0.8, top at 0.85) and fixture_part (0.6 x 0.35 x
+// 0.25 on it), both at (2.1, 0.6) turned 15 deg, raised by dz; points at the given spacings.
+inline void addDemoFixture(std::vector<Eigen::Vector3f>& out, double dz, double table_spacing, double part_spacing) {
+  addTurnedBox(out, {2.1, 0.6, 0.835 + dz}, {1.2, 0.8, 0.03}, 15.0, table_spacing);
+  addTurnedBox(out, {2.1, 0.6, 0.975 + dz}, {0.6, 0.35, 0.25}, 15.0, part_spacing);
+}
+
+// The distance field of `twin check` on the demo cell's scale: 15 mm voxels, 0.3 m truncation.
+inline DistanceFieldParams demoFieldParams() {
+  DistanceFieldParams fp;
+  fp.voxel_m = 0.015;
+  fp.truncation_m = 0.3;
+  return fp;
+}
+
+// HarnessTwin's demo robot ht_r6 (collision meshes only).
+inline RobotModel demoRobot() {
+  RobotLoadOptions lo;
+  lo.load_visual = false;
+  return loadRobotModel(sourceDir() / "assets/robots/ht_r6/ht_r6.urdf", lo);
+}
+
+// A joint state drawn uniformly within the robot's limits, clipped to [-bound, bound].
+template <class Rng>
+Eigen::VectorXd randomJointState(const RobotModel& robot, Rng& rng, double bound) {
+  Eigen::VectorXd q(robot.dof());
+  for (int j = 0; j < robot.dof(); ++j) {
+    const auto& lim = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])].limits;
+    q[j] = std::uniform_real_distribution<double>(std::max(lim.lower, -bound), std::min(lim.upper, bound))(rng);
+  }
+  return q;
 }
 
 }  // namespace twin::test

@@ -23,14 +23,6 @@
 namespace twin {
 namespace {
 
-void addTurnedBox(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3d& centre, const Eigen::Vector3d& size,
-                  double yaw_deg, double spacing) {
-  std::vector<Eigen::Vector3f> local;
-  test::addBoxSurface(local, -size / 2, size / 2, spacing);
-  const Eigen::Isometry3d T = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
-  for (const auto& p : local) out.push_back((T * p.cast<double>()).cast<float>());
-}
-
 struct Truth {
   double distance = INFINITY;  // smallest unsigned distance of a scan point to the surface
   double deepest = 0.0;        // largest depth of a point inside (0: none)
@@ -54,34 +46,21 @@ Truth bruteForce(const Mesh& posed, const std::vector<Eigen::Vector3f>& points) 
 }
 
 TEST(EnvironmentClearance, FastAndExactAgreeWithBruteForceBelowTheThresholdAndBoundItAbove) {
-  RobotLoadOptions lo;
-  lo.load_visual = false;
-  const RobotModel robot = loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf", lo);
+  const RobotModel robot = test::demoRobot();
   const Program program = loadProgram(test::sourceDir() / "scenarios/demo/programs/weld_fixture.yaml", robot);
   const TimedProgram timed = planProgram(program, robot);
   std::vector<Eigen::VectorXd> states;
   for (int k = 0; k <= 16; ++k) states.push_back(timed.position(timed.duration() * k / 16.0));
   std::mt19937 rng(3);
-  for (int k = 0; k < 6; ++k) {
-    Eigen::VectorXd q(robot.dof());
-    for (int j = 0; j < robot.dof(); ++j) {
-      const auto& lim = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])].limits;
-      q[j] = std::uniform_real_distribution<double>(std::max(lim.lower, -2.0), std::min(lim.upper, 2.0))(rng);
-    }
-    states.push_back(q);
-  }
+  for (int k = 0; k < 6; ++k) states.push_back(test::randomJointState(robot, rng, 2.0));
   const double exact_below = 0.07;
   int exact_cases = 0, contact_cases = 0, bound_cases = 0;
   // The fixture where the program touches it, and lowered so that the touches become near misses.
   for (const double dz : {0.0, -0.02, -0.045}) {
     std::vector<Eigen::Vector3f> points;
-    addTurnedBox(points, {2.1, 0.6, 0.835 + dz}, {1.2, 0.8, 0.03}, 15.0, 0.02);
-    addTurnedBox(points, {2.1, 0.6, 0.975 + dz}, {0.6, 0.35, 0.25}, 15.0, 0.012);
+    test::addDemoFixture(points, dz, 0.02, 0.012);
     test::addSheet(points, {-1.0, -1.5, 0.0}, {4.0, 0, 0}, {0, 3.0, 0}, 0.05);
-    DistanceFieldParams fp;
-    fp.voxel_m = 0.015;
-    fp.truncation_m = 0.3;
-    const EnvironmentDistanceField field(points, fp);
+    const EnvironmentDistanceField field(points, test::demoFieldParams());
     SceneDescription desc;
     desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
     CollisionScene scene(desc, &field);
@@ -164,21 +143,14 @@ TEST(EnvironmentClearance, NearestOfLoosePointsRoundABoxIsExact) {
 }
 
 TEST(EnvironmentClearance, MeshPairEstimatesStayWithinTheirRelativeError) {
-  RobotLoadOptions lo;
-  lo.load_visual = false;
-  const RobotModel robot = loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf", lo);
+  const RobotModel robot = test::demoRobot();
   SceneDescription desc;
   desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
   CollisionScene scene(desc, nullptr);
   std::mt19937 rng(8);
   int estimated = 0;
   for (int k = 0; k < 12; ++k) {
-    Eigen::VectorXd q(robot.dof());
-    for (int j = 0; j < robot.dof(); ++j) {
-      const auto& lim = robot.joints[std::size_t(robot.actuated_joints[std::size_t(j)])].limits;
-      q[j] = std::uniform_real_distribution<double>(std::max(lim.lower, -2.5), std::min(lim.upper, 2.5))(rng);
-    }
-    scene.setState({{q}, {}});
+    scene.setState({{test::randomJointState(robot, rng, 2.5)}, {}});
     for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
       const double exact = scene.clearance(int(p), DistanceMethod::kExact, INFINITY).clearance;
       const PairClearance c = scene.clearance(int(p), DistanceMethod::kFast, 0.07, true);

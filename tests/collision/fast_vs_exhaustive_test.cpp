@@ -23,35 +23,18 @@
 namespace twin {
 namespace {
 
-// Points on the faces of a box of `size` centred at `centre`, turned by yaw about z.
-void addTurnedBox(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3d& centre, const Eigen::Vector3d& size,
-                  double yaw_deg, double spacing) {
-  std::vector<Eigen::Vector3f> local;
-  test::addBoxSurface(local, -size / 2, size / 2, spacing);
-  const Eigen::Isometry3d T = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
-  for (const auto& p : local) out.push_back((T * p.cast<double>()).cast<float>());
-}
-
 struct Result {
   ClearanceTimeline timeline;
   std::vector<InterferenceEvent> events;
 };
 
 TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
-  RobotLoadOptions lo;
-  lo.load_visual = false;
-  const RobotModel robot = loadRobotModel(test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf", lo);
+  const RobotModel robot = test::demoRobot();
   const Program program = loadProgram(test::sourceDir() / "scenarios/demo/programs/weld_fixture.yaml", robot);
   const TimedProgram timed = planProgram(program, robot);
   std::vector<Eigen::Vector3f> points;
-  // scenarios/demo/cell.yaml: fixture_table (1.2 x 0.8, top at 0.85) and fixture_part (0.6 x 0.35 x
-  // 0.25 on it), both at (2.1, 0.6) turned 15 deg.
-  addTurnedBox(points, {2.1, 0.6, 0.835}, {1.2, 0.8, 0.03}, 15.0, 0.01);
-  addTurnedBox(points, {2.1, 0.6, 0.975}, {0.6, 0.35, 0.25}, 15.0, 0.008);
-  DistanceFieldParams fp;
-  fp.voxel_m = 0.015;
-  fp.truncation_m = 0.3;
-  const EnvironmentDistanceField field(points, fp);
+  test::addDemoFixture(points, 0.0, 0.01, 0.008);
+  const EnvironmentDistanceField field(points, test::demoFieldParams());
   SceneDescription desc;
   desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
   CollisionScene scene(desc, &field);
