@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -94,15 +95,24 @@ std::vector<Eigen::Vector3d> layOnSurface(const std::vector<Eigen::Vector3d>& pa
   return out;
 }
 
+double polygonMeanRadius(int n) {
+  if (n < 3) throw std::invalid_argument("polygonMeanRadius: a polygon needs at least 3 sides");
+  // Along a side at distance a = cos(pi/n) from the centre, half length h = sin(pi/n):
+  // (1 / 2h) integral_{-h}^{h} sqrt(a^2 + x^2) dx, with a^2 + h^2 = 1.
+  const double h = std::sin(M_PI / n), a2 = 1.0 - h * h;
+  return 0.5 + a2 / (4.0 * h) * std::log((1.0 + h) / (1.0 - h));
+}
+
 Mesh irregularTube(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radii,
                    double irregularity_m, std::uint64_t seed, int segments) {
   // Drop consecutive duplicates so that ring i belongs to path[i] (sweepTube skips them too).
   std::vector<Eigen::Vector3d> pts;
   std::vector<double> rad;
+  const double corner = 1.0 / polygonMeanRadius(segments);
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (!pts.empty() && (path[i] - pts.back()).norm() < 1e-9) continue;
     pts.push_back(path[i]);
-    rad.push_back(radii[i]);
+    rad.push_back(radii[i] * corner);
   }
   TubeSweepParams params;
   params.segments = segments;

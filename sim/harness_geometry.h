@@ -29,8 +29,15 @@ double polylineLength(const std::vector<Eigen::Vector3d>& path);
 
 // A closed tube of radius radii[i] around path[i] whose surface deviates from the ideal cylinder by
 // up to about `irregularity_m` (smooth along the length plus fine ripple), deterministic for `seed`.
+// The rings are polygons of `segments` sides whose mean distance from the path is the radius (their
+// corners lie outside it by 1 / polygonMeanRadius(segments)): a scan of the tube sees the harness the
+// truth describes, not one 0.8 % thinner (20 sides with the corners on the circle).
 Mesh irregularTube(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& radii,
                    double irregularity_m, std::uint64_t seed, int segments = 20);
+
+// The mean distance from the centre of the perimeter of a regular polygon of n >= 3 sides and
+// circumradius 1: 1/2 + cos^2(pi/n) / (4 sin(pi/n)) ln((1 + sin(pi/n)) / (1 - sin(pi/n))).
+double polygonMeanRadius(int n);
 
 // A harness as an obstacle to the ropes draped after it: a chain of capsules of its radius, one per
 // piece of about `piece_m` along `path`. Each capsule is convex and a component of its own, so its
