@@ -265,7 +265,8 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   };
   PairClearance best;
   // U <= gap: the exact clearance is too, so the depth decides when a point is inside.
-  if (!rope && upper <= gap && deepestInside(best)) return best;
+  const bool depth_first = !rope && upper <= gap;
+  if (depth_first && deepestInside(best)) return best;
   best.clearance = upper;
   bool found = false;
   // Candidates measured exactly in order of their bounds until the bound passes the best.
@@ -312,7 +313,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     }
   }
   if (!found) return notMeasured(upper, upper);  // cannot happen: U came from a point
-  if (!rope && best.clearance <= gap) deepestInside(best);
+  if (!rope && !depth_first && best.clearance <= gap) deepestInside(best);
   best.lower_bound = best.clearance;
   return best;
 }
