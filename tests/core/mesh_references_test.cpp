@@ -42,6 +42,20 @@ TEST(MeshReferences, ObjMaterialLibrariesAreListedNotRead) {
   EXPECT_TRUE(listed(r, absolute));
 }
 
+// assimp 5.2.5 read an OBJ whose library it could not open as its own material library, and a
+// texture statement before any newmtl crashed it (fuzz/corpus/mesh/obj-texture-before-newmtl-*).
+TEST(MeshReferences, TextureStatementsOfAnObjAreNotReadAsItsMaterialLibrary) {
+  const fs::path dir = test::scratchDir();
+  writeText(dir / "part.obj", "  mtllib a.mtl b.mtl \\\n   c.mtl # d.mtl\nnorm x.png\nmap_Kd y.png\nbump z.png\n"
+                               "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const MeshImportResult r = importMesh(dir / "part.obj");
+  ASSERT_EQ(r.mesh.triangles.size(), 1u);
+  EXPECT_TRUE(listed(r, "a.mtl"));
+  EXPECT_TRUE(listed(r, "b.mtl"));
+  EXPECT_TRUE(listed(r, "c.mtl"));  // on the continuation line
+  EXPECT_FALSE(listed(r, "d.mtl"));  // a comment
+}
+
 TEST(MeshReferences, AMeshWithoutReferencesListsNone) {
   const fs::path dir = test::scratchDir();
   writeText(dir / "tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");

@@ -478,6 +478,46 @@ void dropTriangles(Mesh& mesh, const std::vector<char>& drop) {
   mesh.triangles = std::move(kept);
 }
 
+// assimp 5.2.5 opens an mtllib it cannot read under the OBJ's own name with "mtl" for "obj", which
+// in memory is the OBJ itself, and parses the OBJ as its material library: a texture statement
+// (map_Kd, bump, norm) before any newmtl then writes through a null material (SEGV; found by
+// fuzz/mesh_fuzz.cpp, the corpus keeps the input). Material libraries are never read anyway: each
+// mtllib statement (and its continuation lines) becomes a comment of the same length, so that
+// assimp's line numbers stay ours, and its file names go to `listed`.
+std::string withoutMaterialLibraries(const std::string& text, std::vector<std::string>& listed) {
+  std::string out = text;
+  bool continuing = false;  // the previous physical line was an mtllib statement ending in '\'
+  std::size_t pos = 0;
+  while (pos < out.size()) {
+    std::size_t end = out.find_first_of("\r\n", pos);
+    if (end == std::string::npos) end = out.size();
+    std::size_t first = pos;
+    while (first < end && (out[first] == ' ' || out[first] == '\t')) ++first;
+    const bool statement = end - first >= 6 && out.compare(first, 6, "mtllib") == 0 &&
+                           (end - first == 6 || std::isspace(static_cast<unsigned char>(out[first + 6])));
+    if (statement || continuing) {
+      std::size_t stop = out.find('#', first);
+      if (stop == std::string::npos || stop > end) stop = end;
+      const bool continues = stop > first && out[stop - 1] == '\\';
+      const std::size_t names_end = continues ? stop - 1 : stop;
+      std::size_t i = statement ? first + 6 : first;
+      while (i < names_end) {
+        while (i < names_end && std::isspace(static_cast<unsigned char>(out[i]))) ++i;
+        std::size_t j = i;
+        while (j < names_end && !std::isspace(static_cast<unsigned char>(out[j]))) ++j;
+        if (j > i && std::find(listed.begin(), listed.end(), out.substr(i, j - i)) == listed.end()) {
+          listed.push_back(out.substr(i, j - i));
+        }
+        i = j;
+      }
+      if (first < end) out[first] = '#';
+      continuing = continues;
+    }
+    pos = end + (out.compare(end, 2, "\r\n") == 0 ? 2 : 1);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::size_t validateMesh(const Mesh& mesh, const std::string& source) {
@@ -539,8 +579,11 @@ MeshImportResult importMesh(const fs::path& file, const MeshImportOptions& optio
   // assimp 5.2.5's OBJ parser takes a UTF-8 BOM for part of the first keyword (and so loses the
   // first vertex): it gets the text after it, as checkObj reads it.
   const std::size_t skip = format == ImportFormat::kObj && data.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
-  const aiScene* scene = importer.ReadFileFromMemory(data.data() + skip, data.size() - skip, aiProcess_Triangulate,
-                                                     extensionHint(format));
+  const std::string text =
+      format == ImportFormat::kObj ? withoutMaterialLibraries(data.substr(skip), result.references_not_read) : std::string();
+  const aiScene* scene = format == ImportFormat::kObj
+                             ? importer.ReadFileFromMemory(text.data(), text.size(), aiProcess_Triangulate, extensionHint(format))
+                             : importer.ReadFileFromMemory(data.data(), data.size(), aiProcess_Triangulate, extensionHint(format));
   if (!scene || !scene->mRootNode) {
     throw InputError(file.string(), "", "mesh file", "a readable mesh",
                      std::string("assimp: ") + importer.GetErrorString());
