@@ -21,11 +21,12 @@
 // with the length of all branches (fixed: the trunk of sim/rope_trunk.h, length from the scanned
 // trunk through the clamps); (2) the trunk was the longest clamp-to-clamp path, which on the
 // forearm tree (trunk c3-J-c4, 16 mm; branch J-c5, 12 mm) runs c4-J-c5, out along the branch:
-// that rope settled 8.9 radii from its scan (fixed: the thick path). 2026-12-13, `twin demo`: the
-// forearm tree's rope c3-J-c4 settles 1.27 radii from the scan (max 3.5), the elbow loop 0.03.
-// The forearm trunk as scanned is 1.547 m against the truth's 1.6 (3 % short, beyond
-// length_uncertainty; its junction lies 0.14 m along the trunk from the truth's): a rope that
-// short hangs higher than the harness did, the likely seat of the last radius (not measured).
+// that rope settled 8.9 radii from its scan (fixed: the thick path). 2026-12-22, `twin demo`: the
+// forearm tree's rope c3-J-c4 settles 1.25 radii from the scan (max 3.4), the elbow loop 0.03.
+// The forearm trunk as scanned is 1.543 m against the truth's 1.600: its junction is within 2 cm
+// of the truth's, but the branch c3-J is 0.656 m against 0.730, 14.6 cm of it interpolated (where
+// the tree rests on the static pack) and bridged nearly straight. Widening length_uncertainty to
+// 6 % changes nothing: the score is taken against those bridges too and prefers the short rope.
 
 #pragma once
 
