@@ -23,7 +23,7 @@
 //  5. Sec. 4.2: a segment that lies along its links is static; its points take their nearest link,
 //     sliced by the joint cutting planes placed where each joint axis meets the harness, and the
 //     segment splits into one static segment per link (pieces of one link within the bridge radius
-//     of each other are one segment).
+//     of each other, or facing each other across an occlusion gap, are one segment).
 //
 // Labels are PointLabel values; instance is robot_index * kSegmentationLinkStride + link index for
 // link points, the segment id for harness points, the clamp index for clamp points, -1 otherwise.

@@ -361,36 +361,15 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
 
   // Static pieces of one link that come within the bridge radius of each other (one pack seen by
   // two stations, or cut where a dynamic harness crossed it), or whose ends face each other across
-  // an occlusion gap (piece_ends.h), are one segment.
-  {
-    std::vector<std::size_t> statics;
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      if (pieces[k].segment.kind == HarnessSegment::Kind::kStatic) statics.push_back(k);
-    }
-    DisjointSets sets(pieces.size());
-    std::vector<PieceEnds> ends;
-    for (std::size_t k : statics) ends.push_back(pieceEnds(cloud, pieces[k].points, th.bridge_radius));
-    for (std::size_t a = 0; a < statics.size(); ++a) {
-      const Piece& pa = pieces[statics[a]];
-      std::vector<Eigen::Vector3f> pos;
-      for (std::size_t i : pa.points) pos.push_back(cloud.positions[i]);
-      const NeighbourSearch search(pos);
-      Neighbour nb;
-      for (std::size_t b = a + 1; b < statics.size(); ++b) {
-        const Piece& pb = pieces[statics[b]];
-        if (pb.segment.robot != pa.segment.robot || pb.segment.link != pa.segment.link) continue;
-        const float r2 = float(th.bridge_radius * th.bridge_radius);
-        for (std::size_t i : pb.points) {
-          if (search.nearest(cloud.positions[i], nb, r2)) {
-            sets.unite(std::uint32_t(statics[a]), std::uint32_t(statics[b]));
-            break;
-          }
-        }
-        if (piecesContinue(ends[a], ends[b], th.static_gap_max)) {
-          sets.unite(std::uint32_t(statics[a]), std::uint32_t(statics[b]));
-        }
-      }
-    }
+  // an occlusion gap (piece_ends.h), are one segment. The ends are those of what the touching
+  // pieces form together: a pack hidden in the middle is often fringed at the gap by a few small
+  // pieces (points a crossing harness's track left), whose own ends say nothing; and a joined pair
+  // may continue a third, so the gap test repeats until nothing more joins.
+  const auto sameLink = [](const Piece& a, const Piece& b) {
+    return a.segment.kind == HarnessSegment::Kind::kStatic && b.segment.kind == HarnessSegment::Kind::kStatic &&
+           a.segment.robot == b.segment.robot && a.segment.link == b.segment.link;
+  };
+  const auto mergeSets = [&](DisjointSets& sets) {
     std::vector<Piece> merged_pieces;
     std::map<std::uint32_t, std::size_t> slot;
     for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -406,7 +385,45 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
       std::sort(dst.points.begin(), dst.points.end());
       dst.segment.deflection_m = std::max(dst.segment.deflection_m, pieces[k].segment.deflection_m);
     }
+    const bool joined = merged_pieces.size() < pieces.size();
     pieces = std::move(merged_pieces);
+    return joined;
+  };
+  {
+    DisjointSets sets(pieces.size());
+    const float r2 = float(th.bridge_radius * th.bridge_radius);
+    for (std::size_t a = 0; a < pieces.size(); ++a) {
+      if (pieces[a].segment.kind != HarnessSegment::Kind::kStatic) continue;
+      std::vector<Eigen::Vector3f> pos;
+      for (std::size_t i : pieces[a].points) pos.push_back(cloud.positions[i]);
+      const NeighbourSearch search(pos);
+      Neighbour nb;
+      for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+        if (!sameLink(pieces[a], pieces[b])) continue;
+        for (std::size_t i : pieces[b].points) {
+          if (search.nearest(cloud.positions[i], nb, r2)) {
+            sets.unite(std::uint32_t(a), std::uint32_t(b));
+            break;
+          }
+        }
+      }
+    }
+    mergeSets(sets);
+  }
+  for (bool joined = true; joined;) {
+    DisjointSets sets(pieces.size());
+    std::vector<PieceEnds> ends(pieces.size());
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      if (pieces[k].segment.kind == HarnessSegment::Kind::kStatic) ends[k] = pieceEnds(cloud, pieces[k].points, th.bridge_radius);
+    }
+    for (std::size_t a = 0; a < pieces.size(); ++a) {
+      for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+        if (sameLink(pieces[a], pieces[b]) && piecesContinue(ends[a], ends[b], th.static_gap_max)) {
+          sets.unite(std::uint32_t(a), std::uint32_t(b));
+        }
+      }
+    }
+    joined = mergeSets(sets);
   }
   // A static piece still smaller than a noise component after the merges (a few points a rope's
   // track or a joint plane cut off, stray points beside a link) is noise, not a segment: the twin

@@ -446,6 +446,9 @@ TEST(HarnessSegmentation, Ur10UpperArmPackBesideTheShoulderStaysOnTheUpperArm) {
 // the free points around c3) and is lost where it rests on the static pack (the piece it leaves
 // bridges it to its other branches). Every dynamic harness keeps its own clamps. Static F1 falls
 // short of the 0.98 of the acceptance: where the tree rests on the pack, pack points go to it.
+// The upper-arm pack is hidden over a few centimetres near the elbow, and the run beyond that gap
+// is fringed by small pieces the tree's track left: the pack is still one segment (it was two,
+// 51 % of its points in the larger, when the gap test looked at the small pieces' own ends).
 TEST(HarnessSegmentation, DemoAtTrueStateKeepsEveryDynamicHarnessOnItsClamps) {
   const fs::path dir = test::scratchDir();
   const Cell c = synthesize(test::sourceDir() / "scenarios/demo/cell.yaml", dir);
@@ -456,6 +459,21 @@ TEST(HarnessSegmentation, DemoAtTrueStateKeepsEveryDynamicHarnessOnItsClamps) {
   EXPECT_GE(st.f1, 0.95);
   EXPECT_GE(dy.f1, 0.98);
   expectHarnessesOnTheirClampsAndLinks(c, r, false);
+  std::size_t checked = 0;
+  for (std::size_t h = 0; h < c.harnesses.size(); ++h) {
+    if (c.harnesses[h].kind != "static") continue;
+    std::map<std::int32_t, std::size_t> in_segment;
+    std::size_t total = 0, best = 0;
+    for (std::size_t i = 0; i < c.truth.size(); ++i) {
+      if (c.truth.label[i] != 2 || c.truth.instance[i] != std::int32_t(h)) continue;
+      ++total;
+      if (r.label[i] == 2) best = std::max(best, ++in_segment[r.instance[i]]);
+    }
+    ASSERT_GT(total, 1000u) << c.harnesses[h].name;
+    EXPECT_GE(double(best), 0.9 * double(total)) << c.harnesses[h].name << ": " << best << " of " << total;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 1u);
 }
 
 TEST(HarnessSegmentation, RefusesInconsistentInput) {
