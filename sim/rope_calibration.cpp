@@ -51,51 +51,82 @@ std::pair<double, double> goldenSection(double lo, double hi, int evaluations, F
 
 }  // namespace
 
-double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& poly) {
+double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& poly, std::size_t* segment) {
+  if (segment) *segment = 0;
   if (poly.size() == 1) return (p - poly[0]).norm();
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
     const Eigen::Vector3d d = poly[i + 1] - poly[i];
     const double len2 = d.squaredNorm();
     const double t = len2 > 0.0 ? std::clamp((p - poly[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (p - (poly[i] + t * d)).norm());
+    const double dist = (p - (poly[i] + t * d)).norm();
+    if (dist < best) {
+      best = dist;
+      if (segment) *segment = i;
+    }
   }
   return best;
+}
+
+double guessedLength(const RopeSpec& spec) {
+  double length = 0.0;
+  if (spec.interpolated.size() != spec.centerline.size()) return 0.0;
+  for (std::size_t i = 0; i + 1 < spec.centerline.size(); ++i) {
+    if (spec.interpolated[i] && spec.interpolated[i + 1]) length += (spec.centerline[i + 1] - spec.centerline[i]).norm();
+  }
+  return length;
 }
 
 SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
                           const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
                           const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
-                          const RopeCalibrationParams& params) {
-  internal::RopeScene scene =
-      internal::buildRopeScene(robot, colliders, T_world_base, q_scan, {spec}, environment, sceneSettings(params));
+                          const RopeCalibrationParams& params, const std::vector<Mesh>& resting_on) {
+  internal::RopeScene scene = internal::buildRopeScene(robot, colliders, T_world_base, q_scan, {spec}, environment,
+                                                       sceneSettings(params), resting_on);
   const SettleResult settle = scene.world.settle(params.settle);
   SimToScan out;
   out.converged = settle.converged;
   out.settled = scene.world.ropeNodes(scene.ropes[0]);
   const std::vector<double>& radius = scene.node_radius[0];
-  double sum = 0.0;
+  const bool flagged = spec.interpolated.size() == spec.centerline.size();
+  std::vector<double> seen, all;
+  std::vector<int> seen_node;
   for (std::size_t i = 0; i < out.settled.size(); ++i) {
     if (!out.settled[i].allFinite()) {
       out.mean_over_radius = out.max_over_radius = std::numeric_limits<double>::infinity();
       out.max_node = static_cast<int>(i);
       return out;
     }
-    const double d = distanceToPolyline(out.settled[i], spec.centerline) / radius[i];
-    sum += d;
-    if (d > out.max_over_radius || out.max_node < 0) {
-      out.max_over_radius = d;
-      out.max_node = static_cast<int>(i);
+    std::size_t segment = 0;
+    const double d = distanceToPolyline(out.settled[i], spec.centerline, &segment) / radius[i];
+    all.push_back(d);
+    // A node nearest to a bridged span is not compared: where the scan saw no harness the
+    // centerline is a straight guess, and a rope sagging below it is not wrong.
+    const bool guessed = flagged && spec.centerline.size() > 1 && spec.interpolated[segment] && spec.interpolated[segment + 1];
+    if (!guessed) seen.push_back(d), seen_node.push_back(static_cast<int>(i));
+  }
+  if (seen.empty()) {  // nothing seen: every node counts
+    seen = all;
+    seen_node.clear();
+    for (std::size_t i = 0; i < all.size(); ++i) seen_node.push_back(static_cast<int>(i));
+  }
+  double sum = 0.0;
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    sum += seen[k];
+    if (seen[k] > out.max_over_radius || out.max_node < 0) {
+      out.max_over_radius = seen[k];
+      out.max_node = seen_node[k];
     }
   }
-  out.mean_over_radius = sum / static_cast<double>(out.settled.size());
+  out.mean_over_radius = sum / static_cast<double>(seen.size());
+  out.compared_nodes = static_cast<int>(seen.size());
   return out;
 }
 
 RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotColliders& colliders,
                                     const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
                                     const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
-                                    const RopeCalibrationParams& params) {
+                                    const RopeCalibrationParams& params, const std::vector<Mesh>& resting_on) {
   if (!(params.min_stiffness_Nm2 > 0.0 && params.max_stiffness_Nm2 > params.min_stiffness_Nm2) ||
       params.stiffness_evaluations < 2 || params.length_evaluations < 0 || !(params.length_uncertainty >= 0.0)) {
     throw InputError("", "rope calibration parameters", "stiffness range / evaluations / length_uncertainty",
@@ -110,7 +141,7 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
                                                          sceneSettings(params));
     base.length_m = probe.prepared[0].params.length_m;
   }
-  out.initial = compareWithScan(robot, colliders, T_world_base, q_scan, base, environment, params);
+  out.initial = compareWithScan(robot, colliders, T_world_base, q_scan, base, environment, params, resting_on);
   out.evaluations = 1;
   SimToScan best = out.initial;
   double best_ei = base.material.bending_stiffness_Nm2, best_len = base.length_m;
@@ -120,7 +151,7 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
     s.length_m = len;
     ++out.evaluations;
     try {
-      SimToScan r = compareWithScan(robot, colliders, T_world_base, q_scan, s, environment, params);
+      SimToScan r = compareWithScan(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
       if (r.mean_over_radius < best.mean_over_radius) {
         best = r;
         best_ei = ei;
@@ -132,12 +163,35 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
     }
   };
   const double l0 = base.length_m;
-  goldenSection(std::log10(params.min_stiffness_Nm2), std::log10(params.max_stiffness_Nm2),
-                params.stiffness_evaluations, [&](double x) { return evaluate(std::pow(10.0, x), l0); });
+  // log10(EI) on an even grid first, then golden section within a grid step of the best: the
+  // objective has several minima where a rope resting on another harness or a link can settle
+  // on either side of it, and a golden section over the whole range follows whichever side its
+  // first two probes fall on.
+  {
+    const double x_lo = std::log10(params.min_stiffness_Nm2), x_hi = std::log10(params.max_stiffness_Nm2);
+    const int n = params.stiffness_evaluations;
+    const double step = (x_hi - x_lo) / (n - 1);
+    double best_x = std::log10(best_ei), best_f = best.mean_over_radius;
+    for (int i = 0; i < n; ++i) {
+      const double x = x_lo + step * i;
+      const double f = evaluate(std::pow(10.0, x), l0);
+      if (f < best_f) best_f = f, best_x = x;
+    }
+    if (params.stiffness_refinements >= 2) {
+      goldenSection(std::max(x_lo, best_x - step), std::min(x_hi, best_x + step), params.stiffness_refinements,
+                    [&](double x) { return evaluate(std::pow(10.0, x), l0); });
+    }
+  }
   if (params.length_evaluations >= 2 && params.length_uncertainty > 0.0) {
     const double ei = best_ei;
-    goldenSection(l0 * (1.0 - params.length_uncertainty), l0 * (1.0 + params.length_uncertainty),
-                  params.length_evaluations, [&](double len) { return evaluate(ei, len); });
+    // A bridged span is the chord of what hangs there unseen: the rope may be longer by up to
+    // hidden_length_factor times it. The wider interval gets the golden steps that keep the
+    // final bracket as narrow as without the span (each step narrows it by 0.618).
+    const double lo = l0 * (1.0 - params.length_uncertainty);
+    const double hi_seen = l0 * (1.0 + params.length_uncertainty);
+    const double hi = hi_seen + params.hidden_length_factor * guessedLength(base);
+    const int extra = hi > hi_seen ? static_cast<int>(std::ceil(std::log((hi - lo) / (hi_seen - lo)) / std::log(1.618034))) : 0;
+    goldenSection(lo, hi, params.length_evaluations + extra, [&](double len) { return evaluate(ei, len); });
   }
   out.calibrated = best;
   out.bending_stiffness_Nm2 = best_ei;

@@ -3,13 +3,18 @@
 // starting on the scanned centerline) and its nodes are compared with the scanned centerline:
 // the distance of each node to the centerline polyline over the harness radius, mean and max.
 //
+// Only the nodes nearest a seen part of the centerline count (RopeSpec::interpolated): across a
+// span the scan did not see, the reconstruction bridges straight, and a rope sagging below the
+// bridge is not wrong.
+//
 // Calibration (a deterministic coordinate search, no randomness): the bending stiffness EI is
-// the free material parameter, found by golden-section search on log10(EI) over
-// [min_stiffness, max_stiffness] (stiffness_evaluations settles); then the rest length by
-// golden-section search within length_uncertainty of the scanned length (length_evaluations
-// settles); the objective is the mean distance over radius. The starting material is evaluated
-// too and kept when nothing beats it. Each rope is calibrated alone (ropes do not touch in the
-// model).
+// the free material parameter, found on an even grid of log10(EI) over [min_stiffness,
+// max_stiffness] refined by golden section around the best; then the rest length by
+// golden-section search from -length_uncertainty to +length_uncertainty of the scanned length
+// plus the bridged spans' length (they are chords of what hangs unseen); the objective is the
+// mean distance over radius. The starting material is evaluated too and kept when nothing beats
+// it. Each rope is calibrated alone, with the other harnesses fixed where the scan saw them
+// (`resting_on`).
 //
 // What the sim-to-scan figure measures (demo cell and the small demo cell of the build test,
 // 2026-12-12, against the synth's truth/harness.json). The synth drapes each dynamic harness with
@@ -25,13 +30,18 @@
 // forearm tree's rope c3-J-c4 settles 1.25 radii from the scan (max 3.4), the elbow loop 0.03.
 // The forearm trunk as scanned is 1.543 m against the truth's 1.600: its junction is within 2 cm
 // of the truth's, but the branch c3-J is 0.656 m against 0.730, 14.6 cm of it interpolated (where
-// the tree rests on the static pack) and bridged nearly straight. Widening length_uncertainty to
-// 6 % changes nothing: the score is taken against those bridges too and prefers the short rope.
+// the tree rests on the static pack) and bridged nearly straight. Neither the length nor scoring
+// only the seen nodes helped alone (1.25 -> 1.11 radii; at the truth's length the rope hung 3
+// radii low everywhere): the synth lays the tree over the elbow loop, and alone the rope sagged
+// through where the loop is. With the other harnesses as fixed tubes and the grid search on EI
+// (the objective has a minimum on either side of the loop), 2026-12-22 `twin demo`: forearm 0.79
+// radii (max 2.3), elbow loop 0.12 (0.03 alone: the tree it carries now holds it down a little).
 
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <vector>
 
 #include "sim/environment_boxes.h"
@@ -45,12 +55,18 @@ namespace twin::sim {
 struct RopeCalibrationParams {
   double min_stiffness_Nm2 = 0.005;
   double max_stiffness_Nm2 = 5.0;
-  // Golden-section steps: 6 on log10(EI) narrow three decades to a factor of 2.6 (the objective
-  // is flat there: a factor of 2 in EI moves a dress pack by a fraction of its radius), 4 on the
-  // rest length narrow +-2 % to +-0.6 %. 11 settles per harness with the initial one (was 17).
+  // log10(EI): an even grid of stiffness_evaluations points over the range (three decades, a
+  // factor of 4 apart), then stiffness_refinements golden-section steps within a grid step of
+  // the best. Rest length: 4 golden-section steps narrow +-2 % to +-0.6 %. 14 settles per harness
+  // with the initial one, more with interpolated spans (below).
   int stiffness_evaluations = 6;
+  int stiffness_refinements = 3;  // 0: the grid alone
   double length_uncertainty = 0.02;  // fraction of the scanned length either way
   int length_evaluations = 4;        // 0: keep the scanned length
+  // The rest length may exceed the scanned one by this times the length of the centerline's
+  // bridged spans (RopeSpec::interpolated): the harness hangs unseen below a straight guess, up
+  // to a loop twice as long as its chord.
+  double hidden_length_factor = 1.0;
   double time_step_s = 0.002;
   int solver_iterations = 40;
   double max_segment_length_m = 0.02;
@@ -63,6 +79,7 @@ struct SimToScan {
   double mean_over_radius = 0.0;
   double max_over_radius = 0.0;
   int max_node = -1;
+  int compared_nodes = 0;  // the nodes nearest a seen part of the centerline (all, when none is)
   bool converged = false;  // the settle
   std::vector<Eigen::Vector3d> settled;  // nodes
 };
@@ -77,17 +94,22 @@ struct RopeCalibrationResult {
 };
 
 // One settle and comparison. Throws InputError for bad specs (see simulateProgramRopes).
+// `resting_on`: the other harnesses as the scan shows them (closed meshes in the world frame, e.g.
+// tubeObstacle of their centerlines): a dress pack is laid over the ones before it, and a rope
+// that rested on another in the scan sags through where that one is without it.
 SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
                           const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
                           const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
-                          const RopeCalibrationParams& params = {});
+                          const RopeCalibrationParams& params = {}, const std::vector<Mesh>& resting_on = {});
 
 RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotColliders& colliders,
                                     const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
                                     const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
-                                    const RopeCalibrationParams& params = {});
+                                    const RopeCalibrationParams& params = {}, const std::vector<Mesh>& resting_on = {});
 
-// Distance from p to a polyline (exact, brute force over its segments).
-double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& polyline);
+// Distance from p to a polyline (exact, brute force over its segments); `segment`, when given,
+// receives the index of the nearest segment (its first point).
+double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& polyline,
+                          std::size_t* segment = nullptr);
 
 }  // namespace twin::sim

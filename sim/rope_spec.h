@@ -33,6 +33,10 @@ struct RopeSpec {
   // centerline is turned round).
   std::vector<Eigen::Vector3d> centerline;
   std::vector<double> radius;  // per centerline point, or one value for the whole rope (m)
+  // Per centerline point: no cross-section was fitted there (the scan did not see the harness;
+  // the reconstruction bridged the span). Empty: every point seen. Sim-to-scan scores only what
+  // was seen (sim/rope_calibration.h).
+  std::vector<bool> interpolated;
   double length_m = 0.0;       // rest length; 0 = clamp a -> centerline -> clamp b polyline length
   RopeMaterial material;
   ClampAttachment clamp_a, clamp_b;

@@ -110,13 +110,16 @@ RopeTrunk ropeTrunk(const std::vector<TrunkBranch>& branches, const std::vector<
     std::vector<Eigen::Vector3d> c = b.centerline;
     std::vector<double> r = b.radius.size() == c.size() ? b.radius
                                                         : std::vector<double>(c.size(), b.radius.empty() ? 0.0 : b.radius[0]);
+    std::vector<bool> guess = b.interpolated.size() == c.size() ? b.interpolated : std::vector<bool>(c.size(), false);
     if (!step.second) {
       std::reverse(c.begin(), c.end());
       std::reverse(r.begin(), r.end());
+      std::reverse(guess.begin(), guess.end());
     }
     for (std::size_t k = out.centerline.empty() ? 0 : 1; k < c.size(); ++k) {  // the shared vertex once
       out.centerline.push_back(c[k]);
       out.radius.push_back(r[k]);
+      out.interpolated.push_back(guess[k]);
     }
     out.branches.push_back(edges[step.first].branch);
   }

@@ -25,12 +25,14 @@ namespace twin::sim {
 struct TrunkBranch {
   std::vector<Eigen::Vector3d> centerline;
   std::vector<double> radius;  // per point, or one value, or empty (0)
+  std::vector<bool> interpolated;  // per point: no cross-section there (a guess); empty: all seen
 };
 
 struct RopeTrunk {
   bool found = false;  // false: fewer than two clamps on distinct vertices of the tree
   std::vector<Eigen::Vector3d> centerline;
   std::vector<double> radius;  // per centerline point
+  std::vector<bool> interpolated;  // per centerline point, from the branches
   std::size_t clamp_a = 0, clamp_b = 0;  // indices into the clamp points
   std::vector<std::size_t> branches;     // the branches used, in path order
   double length_m = 0.0;                 // of the centerline polyline

@@ -111,7 +111,7 @@ PreparedRope prepareRope(const RopeSpec& spec, const std::vector<Eigen::Isometry
 RopeScene buildRopeScene(const RobotModel& robot, const RobotColliders& colliders,
                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q,
                          const std::vector<RopeSpec>& specs, const std::vector<EnvironmentBox>& environment,
-                         const RopeSceneSettings& settings) {
+                         const RopeSceneSettings& settings, const std::vector<Mesh>& obstacles) {
   RopeScene scene{RopeWorld(settings.world), {}, -1, {}, {}, {}};
   const std::vector<Eigen::Isometry3d> T = forwardKinematics(robot, T_world_base, q);
   scene.link_colliders = colliders.addTo(scene.world, T);
@@ -121,6 +121,12 @@ RopeScene buildRopeScene(const RobotModel& robot, const RobotColliders& collider
     Collider env;
     env.name = "environment";
     scene.environment_collider = scene.world.addCollider(env, boxes);
+  }
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    Collider c;
+    c.mesh = obstacles[k];
+    c.name = "obstacle " + std::to_string(k);
+    scene.world.addCollider(c);
   }
   for (const RopeSpec& spec : specs) {
     PreparedRope pr = prepareRope(spec, T, scene.link_colliders, settings);

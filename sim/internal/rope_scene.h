@@ -47,11 +47,12 @@ struct RopeScene {
 PreparedRope prepareRope(const RopeSpec& spec, const std::vector<Eigen::Isometry3d>& T_world_links,
                          const std::vector<int>& link_colliders, const RopeSceneSettings& settings);
 
-// `q` is the robot's pose the centerlines were scanned at.
+// `q` is the robot's pose the centerlines were scanned at. `obstacles`: further static colliders
+// (world frame, closed meshes; each is decomposed into convex pieces).
 RopeScene buildRopeScene(const RobotModel& robot, const RobotColliders& colliders,
                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q,
                          const std::vector<RopeSpec>& specs, const std::vector<EnvironmentBox>& environment,
-                         const RopeSceneSettings& settings);
+                         const RopeSceneSettings& settings, const std::vector<Mesh>& obstacles = {});
 
 std::string ropeLabel(const RopeSpec& spec);  // "rope 'name' (harness 3)"
 

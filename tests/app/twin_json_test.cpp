@@ -67,7 +67,7 @@ TwinDescription sample() {
   h.mesh_obj = "harness/harness_3.obj";
   h.mesh_link = "harness/harness_3_link.stl";
   h.material = {0.9, 0.25};
-  h.sim_to_scan = TwinSimToScan{0.3, 0.9, 0.28, 1.21};
+  h.sim_to_scan = TwinSimToScan{0.3, 0.9, 0.28, 1.21, 0.85};
   t.harnesses.push_back(h);
   TwinHarness f;
   f.id = 4;
@@ -126,6 +126,7 @@ TEST(TwinJson, RoundTripKeepsEveryField) {
   EXPECT_EQ(h.material.mass_per_m, 0.9);
   ASSERT_TRUE(h.sim_to_scan.has_value());
   EXPECT_EQ(h.sim_to_scan->rest_length_m, 1.21);
+  EXPECT_EQ(h.sim_to_scan->compared_fraction, 0.85);
   EXPECT_FALSE(back.harnesses[1].reconstructed);
   EXPECT_EQ(back.harnesses[1].failure, "too few points (12 < 50)");
   EXPECT_TRUE(back.harnesses[1].branches.empty());

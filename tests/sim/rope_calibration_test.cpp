@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "sim/catenary.h"
+#include "sim/harness_geometry.h"
 #include "twin/core/error.h"
 #include "twin/core/robot_loader.h"
 
@@ -80,6 +81,70 @@ TEST(RopeCalibration, RecoversTheStiffnessOfASyntheticScan) {
   EXPECT_GT(res.bending_stiffness_Nm2, 0.4);
   EXPECT_LT(res.bending_stiffness_Nm2, 1.6);
   EXPECT_NEAR(res.rest_length_m, 1.4, 1e-12);
+}
+
+// Where the scan saw no harness the reconstruction bridges the span straight (interpolated). A
+// flexible rope hangs on its catenary, below such a chord: compared with the bridge it looks
+// wrong, compared only where the scan saw it, it is right.
+TEST(RopeCalibration, BridgedSpansOfTheScanAreNotCompared) {
+  const RobotModel world = fixedWorld();
+  const RobotColliders colliders(world);
+  RopeSpec spec = catenarySpec(0.0);
+  const std::size_t n = spec.centerline.size(), lo = n / 3, hi = 2 * n / 3;
+  const Eigen::Vector3d p = spec.centerline[lo], q = spec.centerline[hi];
+  spec.interpolated.assign(n, false);
+  for (std::size_t i = lo; i <= hi; ++i) {
+    spec.centerline[i] = p + (q - p) * (double(i - lo) / double(hi - lo));
+    spec.interpolated[i] = true;
+  }
+  const SimToScan seen = compareWithScan(world, colliders, Eigen::Isometry3d::Identity(), Eigen::VectorXd(), spec, {});
+  RopeSpec unflagged = spec;
+  unflagged.interpolated.clear();
+  const SimToScan all = compareWithScan(world, colliders, Eigen::Isometry3d::Identity(), Eigen::VectorXd(), unflagged, {});
+  std::cout << "[ measured ] catenary vs a scan bridged over its middle third: " << all.mean_over_radius
+            << " radii over every node, " << seen.mean_over_radius << " over the " << seen.compared_nodes << " of "
+            << seen.settled.size() << " nodes near seen parts\n";
+  EXPECT_GT(all.max_over_radius, 2.0);
+  EXPECT_LT(seen.mean_over_radius, 0.3);
+  EXPECT_LT(seen.max_over_radius, 1.0);
+  EXPECT_EQ(all.compared_nodes, int(all.settled.size()));
+  EXPECT_LT(seen.compared_nodes, int(0.8 * seen.settled.size()));
+  EXPECT_GT(seen.compared_nodes, int(0.5 * seen.settled.size()));
+}
+
+// A rope that rests on another harness in the scan: settled without it, it sags through where
+// the other one is; with the other harness as a fixed tube it lies where the scan saw it.
+TEST(RopeCalibration, ARopeRestingOnAnotherHarnessIsComparedWithItInPlace) {
+  const RobotModel world = fixedWorld();
+  const RobotColliders colliders(world);
+  RopeSpec spec = catenarySpec(0.05);
+  double lowest = INFINITY;
+  for (const Eigen::Vector3d& c : spec.centerline) lowest = std::min(lowest, c.z());
+  // A 30 mm harness crossing under the middle, 10 cm above the free rope's lowest point.
+  const Eigen::Vector3d mid = spec.centerline[spec.centerline.size() / 2];
+  const double r = 0.03;
+  const std::vector<Eigen::Vector3d> under = {Eigen::Vector3d(mid.x() - 0.1, mid.y() - 0.4, lowest + 0.1),
+                                              Eigen::Vector3d(mid.x() + 0.1, mid.y() + 0.4, lowest + 0.1)};
+  const std::vector<Mesh> other = {tubeObstacle(under, {r, r}, 0.03)};
+  // The rope is laid over it: it starts on its catenary with the dip cut off above the other one.
+  for (Eigen::Vector3d& c : spec.centerline) c.z() = std::max(c.z(), lowest + 0.1 + r + 0.015 + 0.01);
+  const SimToScan scan =
+      compareWithScan(world, colliders, Eigen::Isometry3d::Identity(), Eigen::VectorXd(), spec, {}, {}, other);
+  // It rests on the other one (the slack hangs in a loop either side): nodes touch its tube, and
+  // none is inside it.
+  double nearest = INFINITY;
+  for (const Eigen::Vector3d& c : scan.settled) nearest = std::min(nearest, distanceToPolyline(c, under));
+  ASSERT_LT(nearest, r + 0.015 + 0.005) << "the rope does not touch the other harness";
+  ASSERT_GT(nearest, r + 0.015 - 0.005) << "the rope passes through the other harness";
+  RopeSpec scanned = spec;
+  scanned.centerline = scan.settled;
+  const SimToScan with =
+      compareWithScan(world, colliders, Eigen::Isometry3d::Identity(), Eigen::VectorXd(), scanned, {}, {}, other);
+  const SimToScan without = compareWithScan(world, colliders, Eigen::Isometry3d::Identity(), Eigen::VectorXd(), scanned, {});
+  std::cout << "[ measured ] rope resting on another harness: " << with.mean_over_radius << " radii with it, "
+            << without.mean_over_radius << " without\n";
+  EXPECT_LT(with.mean_over_radius, 0.3);
+  EXPECT_GT(without.mean_over_radius, 2.0);
 }
 
 }  // namespace

@@ -24,7 +24,10 @@ TEST(RopeTrunk, BranchedHarnessTakesTheLongestClampToClampPath) {
   // A Y: clamps c0 at (-0.4,0,0), c1 at (0.6,0,0), c2 at (0,-0.1,0) near the junction J = origin.
   // Reconstruction order: each branch from its end to the junction. Trunk = c0 -> J -> c1 (1.0 m).
   const V j(0, 0, 0), e0(-0.4, 0, 0), e1(0.6, 0, 0), e2(0, -0.1, 0);
-  std::vector<TrunkBranch> tree = {{line(e0, j), {0.02}}, {line(e2, j), {0.01}}, {line(e1, j), {0.03}}};
+  std::vector<TrunkBranch> tree = {{line(e0, j), {0.02}, {}}, {line(e2, j), {0.01}, {}}, {line(e1, j), {0.03}, {}}};
+  // The last branch was not seen between x = 0.2 and 0.3 (stored from its end, so reversed in the
+  // trunk): its flags must follow its points.
+  for (const V& p : tree[2].centerline) tree[2].interpolated.push_back(p.x() > 0.2 - 1e-9 && p.x() < 0.3 + 1e-9);
   // Clamps a few mm off the ends (the clamp holds the harness; the scan stops short of it).
   const std::vector<V> clamps = {e0 + V(-0.005, 0, 0), e2 + V(0, -0.004, 0), e1 + V(0.006, 0, 0)};
   const RopeTrunk t = ropeTrunk(tree, clamps);
@@ -34,6 +37,14 @@ TEST(RopeTrunk, BranchedHarnessTakesTheLongestClampToClampPath) {
   EXPECT_EQ(t.branches, (std::vector<std::size_t>{0, 2}));
   EXPECT_NEAR(t.length_m, 1.0, 1e-9);
   ASSERT_EQ(t.centerline.size(), t.radius.size());
+  ASSERT_EQ(t.centerline.size(), t.interpolated.size());
+  std::size_t guessed = 0;
+  for (std::size_t i = 0; i < t.centerline.size(); ++i) {
+    const double x = t.centerline[i].x();
+    EXPECT_EQ(t.interpolated[i], x > 0.2 - 1e-9 && x < 0.3 + 1e-9) << i << " at x " << x;
+    guessed += t.interpolated[i];
+  }
+  EXPECT_EQ(guessed, 11u);
   EXPECT_EQ(t.centerline.front(), e0);
   EXPECT_EQ(t.centerline.back(), e1);
   // The junction appears once, and the radius follows the branch each point came from.
@@ -56,7 +67,7 @@ TEST(RopeTrunk, BranchedHarnessTakesTheLongestClampToClampPath) {
 // path c0 - J - c1 (1.6 m).
 std::vector<TrunkBranch> forearmTree(double branch_radius) {
   const V j(0, 0, 0), e0(-0.72, 0, 0), e1(0.88, 0, 0), e2(0, -1.0, 0);
-  return {{line(e0, j), {0.016}}, {line(e1, j), {0.0165}}, {line(e2, j), {branch_radius}}};
+  return {{line(e0, j), {0.016}, {}}, {line(e1, j), {0.0165}, {}}, {line(e2, j), {branch_radius}, {}}};
 }
 const std::vector<V> kForearmClamps = {V(-0.725, 0, 0), V(0.886, 0, 0), V(0, -1.004, 0)};
 
@@ -85,7 +96,7 @@ TEST(RopeTrunk, RadiiAlikeWithinTheFractionLeaveTheLongestPath) {
 
 TEST(RopeTrunk, UnbranchedHarnessIsItsOneBranchWhicheverWayItRuns) {
   const V a(0, 0, 1), b(0.5, 0.2, 0.8);
-  const RopeTrunk t = ropeTrunk({{line(b, a), {0.015}}}, {a, b});
+  const RopeTrunk t = ropeTrunk({{line(b, a), {0.015}, {}}}, {a, b});
   ASSERT_TRUE(t.found);
   EXPECT_EQ(t.clamp_a, 0u);
   EXPECT_EQ(t.clamp_b, 1u);
@@ -98,8 +109,8 @@ TEST(RopeTrunk, ChainOfBranchesThroughTwoJunctions) {
   // c0 - J1 - J2 - c1 with a short side branch at each junction (to c2, c3); stored in mixed
   // directions. The longest clamp pair is c0 - c1 (0.3 + 0.4 + 0.5).
   const V c0(0, 0, 0), j1(0.3, 0, 0), j2(0.7, 0, 0), c1(1.2, 0, 0), c2(0.3, 0.1, 0), c3(0.7, -0.1, 0);
-  std::vector<TrunkBranch> tree = {{line(j1, c0), {}}, {line(c2, j1), {}}, {line(j1, j2), {}}, {line(c1, j2), {}},
-                                   {line(j2, c3), {}}};
+  std::vector<TrunkBranch> tree = {{line(j1, c0), {}, {}}, {line(c2, j1), {}, {}}, {line(j1, j2), {}, {}},
+                                   {line(c1, j2), {}, {}}, {line(j2, c3), {}, {}}};
   const RopeTrunk t = ropeTrunk(tree, {c2, c0, c3, c1});
   ASSERT_TRUE(t.found);
   EXPECT_EQ(t.clamp_a, 1u);
@@ -113,9 +124,9 @@ TEST(RopeTrunk, ChainOfBranchesThroughTwoJunctions) {
 
 TEST(RopeTrunk, ClampsOnOneEndFindNoTrunk) {
   const V a(0, 0, 0), b(1, 0, 0);
-  EXPECT_FALSE(ropeTrunk({{line(a, b), {0.01}}}, {a, a + V(0, 0, 0.001)}).found);
+  EXPECT_FALSE(ropeTrunk({{line(a, b), {0.01}, {}}}, {a, a + V(0, 0, 0.001)}).found);
   EXPECT_FALSE(ropeTrunk({}, {a, b}).found);
-  EXPECT_FALSE(ropeTrunk({{line(a, b), {0.01}}}, {a}).found);
+  EXPECT_FALSE(ropeTrunk({{line(a, b), {0.01}, {}}}, {a}).found);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "sim/environment_boxes.h"
+#include "sim/harness_geometry.h"
 #include "sim/program_ropes.h"
 #include "sim/robot_colliders.h"
 #include "twin/app/internal/rope_inputs.h"
@@ -10,6 +11,29 @@
 #include "twin/core/atomic_file.h"
 
 namespace twin::app {
+namespace {
+
+constexpr double kObstaclePiece_m = 0.03;  // capsule length of another harness as an obstacle
+
+// The other dynamic harnesses as scanned, fixed: a dress pack is laid over or under the others
+// and rests on them or is held down by them, and the scan shows where they were. Which was laid
+// first is unknown, so each is an obstacle to every other. Static harnesses are links of the
+// twin's URDF, colliders already.
+std::vector<Mesh> otherHarnesses(const TwinDescription& twin, std::size_t harness) {
+  std::vector<Mesh> out;
+  for (std::size_t h = 0; h < twin.harnesses.size(); ++h) {
+    const TwinHarness& other = twin.harnesses[h];
+    if (h == harness || other.kind != "dynamic") continue;
+    for (const TwinBranch& b : other.branches) {
+      if (b.radius.size() != b.centerline.size() || b.centerline.size() < 2) continue;
+      Mesh tube = sim::tubeObstacle(b.centerline, b.radius, kObstaclePiece_m);
+      if (!tube.empty()) out.push_back(std::move(tube));
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 RopeCalibrationStageResult calibrateTwinRopes(const std::filesystem::path& twin_dir,
                                               const sim::RopeCalibrationParams& params, double environment_voxel_m) {
@@ -36,10 +60,14 @@ RopeCalibrationStageResult calibrateTwinRopes(const std::filesystem::path& twin_
     for (std::size_t k = 0; k < in.specs.size(); ++k) {
       RopeCalibrationStageEntry e;
       e.harness_id = in.specs[k].harness_id;
-      e.result = sim::calibrateRope(in.model, colliders, T_world_root, in.q_scan, in.specs[k], boxes, params);
+      const std::vector<Mesh> resting_on = otherHarnesses(twin, in.harness_index[k]);
+      e.result = sim::calibrateRope(in.model, colliders, T_world_root, in.q_scan, in.specs[k], boxes, params, resting_on);
       TwinSimToScan s;
       s.mean_over_radius = e.result.calibrated.mean_over_radius;
       s.max_over_radius = e.result.calibrated.max_over_radius;
+      s.compared_fraction = e.result.calibrated.settled.empty()
+                                ? 1.0
+                                : double(e.result.calibrated.compared_nodes) / double(e.result.calibrated.settled.size());
       s.bending_stiffness_Nm2 = e.result.bending_stiffness_Nm2;
       s.rest_length_m = e.result.rest_length_m;
       twin.harnesses[in.harness_index[k]].sim_to_scan = s;

@@ -68,13 +68,14 @@ RopeRobotInputs loadRopeRobot(const TwinDescription& twin, const std::string& ro
     // harness's length between its first and last clamps, which for a branched harness tied a
     // branch that ends at a junction to a clamp it never reaches (8 radii of sim-to-scan error).
     std::vector<sim::TrunkBranch> tree;
-    for (const TwinBranch& b : th.branches) tree.push_back({b.centerline, b.radius});
+    for (const TwinBranch& b : th.branches) tree.push_back({b.centerline, b.radius, b.interpolated});
     std::vector<Eigen::Vector3d> clamp_points;
     for (const TwinClamp* c : all) clamp_points.push_back(c->T_world_clamp.translation());
     sim::RopeTrunk trunk = sim::ropeTrunk(tree, clamp_points);
     if (!trunk.found) {  // clamps not at distinct ends of the tree: the first branch, end to end
       trunk.centerline = th.branches[0].centerline;
       trunk.radius = th.branches[0].radius;
+      trunk.interpolated = th.branches[0].interpolated;
       trunk.clamp_a = 0;
       trunk.clamp_b = all.size() - 1;
     }
@@ -90,6 +91,7 @@ RopeRobotInputs loadRopeRobot(const TwinDescription& twin, const std::string& ro
     s.source = file;
     s.centerline = std::move(trunk.centerline);
     s.radius = std::move(trunk.radius);
+    if (trunk.interpolated.size() == s.centerline.size()) s.interpolated = std::move(trunk.interpolated);
     // Rest length: the scanned trunk plus the gaps between its ends and the clamp points
     // (length_m 0 = the clamp a -> centerline -> clamp b polyline, sim/rope_spec.h). The harness's
     // length_m sums every branch, which is not the trunk's length for a branched harness.

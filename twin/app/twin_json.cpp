@@ -110,6 +110,7 @@ Json harnessJson(const TwinHarness& h) {
     const TwinSimToScan& s = *h.sim_to_scan;
     j["sim_to_scan"] = Json{{"mean_over_radius", s.mean_over_radius},
                             {"max_over_radius", s.max_over_radius},
+                            {"compared_fraction", s.compared_fraction},
                             {"bending_stiffness_Nm2", s.bending_stiffness_Nm2},
                             {"rest_length_m", s.rest_length_m}};
   }
@@ -262,6 +263,7 @@ TwinHarness readHarness(const JsonAt& h, const std::set<std::string>& robots) {
     TwinSimToScan c;
     c.mean_over_radius = (*s)["mean_over_radius"].nonNegativeNumber();
     c.max_over_radius = (*s)["max_over_radius"].nonNegativeNumber();
+    if (auto f = s->find("compared_fraction")) c.compared_fraction = f->nonNegativeNumber();
     c.bending_stiffness_Nm2 = (*s)["bending_stiffness_Nm2"].positiveNumber();
     c.rest_length_m = (*s)["rest_length_m"].positiveNumber();
     out.sim_to_scan = c;

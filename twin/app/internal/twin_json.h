@@ -68,6 +68,7 @@ struct TwinSimToScan {
   double max_over_radius = 0.0;
   double bending_stiffness_Nm2 = 0.0;
   double rest_length_m = 0.0;
+  double compared_fraction = 1.0;  // of the rope's nodes: those nearest a seen part of the scan
 };
 
 struct TwinHarnessFrame {
