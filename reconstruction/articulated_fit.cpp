@@ -262,7 +262,7 @@ RefinementResult refineCandidate(const RobotModel& robot, const ChainRefinement&
     RefinementResult again = refinement.refine(all.T_world_base, q2, final_basis,
                                                std::vector<std::uint8_t>(robot.links.size(), 1), prm.refinement);
     iterations += again.iterations;
-    if (!(again.converged && again.cost < all.cost)) return false;
+    if (!(again.converged && again.scan_cost < all.scan_cost)) return false;
     const int kept = all.iterations;
     all = std::move(again);
     all.iterations += kept;
@@ -410,7 +410,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
     RefinementResult r = refineCandidate(robot, refinement, groups, T_world_base_rough, coarse.candidates[c], fine_samples, scan_tree,
                                          stations, prm, coarse_samples, field, q_guess, &occlusion, yaw_ambiguous, margins);
     out.iterations += r.iterations;
-    if (!best || r.cost < best->cost) {
+    if (!best || r.scan_cost < best->scan_cost) {
       best = std::move(r);
       best_margins = margins;
       out.base_yaw_observable = !yaw_ambiguous;

@@ -27,6 +27,8 @@ struct Partial {
   Eigen::VectorXd motion;  // sum w |dx/dq_j|^2 (observability denominator)
   double cost = 0.0, weight = 0.0, wr2 = 0.0;
   std::size_t count = 0;  // correspondences
+  double scan_rho = 0.0;       // rho of the matched scan points
+  std::size_t scan_items = 0;  // scan points looked at (matched or not)
   std::vector<double> link_r2;
   std::vector<std::size_t> link_n;
   explicit Partial(int n, std::size_t links)
@@ -40,6 +42,8 @@ struct Partial {
     weight += o.weight;
     count += o.count;
     wr2 += o.wr2;
+    scan_rho += o.scan_rho;
+    scan_items += o.scan_items;
     for (std::size_t l = 0; l < link_r2.size(); ++l) {
       link_r2[l] += o.link_r2[l];
       link_n[l] += o.link_n[l];
@@ -124,6 +128,7 @@ struct ChainRefinement::Impl {
           row.setZero();
           if (item < n_scan) {
             if (sparse_only && !scan.sparse[item]) continue;
+            ++P.scan_items;
             const Eigen::Vector3d& p = scan.points[item];
             SurfaceNearest best;
             best.distance = d_max;
@@ -181,6 +186,7 @@ struct ChainRefinement::Impl {
           if (item < n_scan) {
             P.link_r2[std::size_t(link)] += r * r;
             ++P.link_n[std::size_t(link)];
+            P.scan_rho += r * r * k2 / (k2 + r * r);
           }
         }
       }
@@ -286,6 +292,12 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
     if (final_level) out.converged = level_converged;
   }
   out.cost = last.weight > 0.0 ? last.cost / last.weight : 0.0;
+  {
+    std::size_t matched = 0;
+    for (std::size_t n_l : last.link_n) matched += n_l;
+    const double k = std::max(prm.kernel_scale_min_m, prm.kernel_scale_fraction * prm.max_distance_schedule_m.back());
+    out.scan_cost = last.scan_items ? (last.scan_rho + k * k * double(last.scan_items - matched)) / double(last.scan_items) : 0.0;
+  }
   out.links.resize(robot.links.size());
   for (std::size_t l = 0; l < robot.links.size(); ++l) {
     out.links[l].inliers = last.link_n[l];

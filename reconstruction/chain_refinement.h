@@ -85,6 +85,11 @@ struct RefinementResult {
   int iterations = 0;
   bool converged = false;  // the last level ended at a stationary point (RefinementParams)
   double cost = 0.0;       // robust cost at the last iteration, per weighted correspondence
+  // The scan-to-model robust cost per scan point at the last iteration, a point that no link
+  // explains (no surface within the trim, or only a back face) at the kernel's limit k^2. Unlike
+  // `cost`, a mean over the correspondences found, it compares poses of one scan: a pose that
+  // leaves a link's points unexplained does not drop them from the mean, it pays for them.
+  double scan_cost = 0.0;
   std::vector<LinkResidual> links;  // per robot link
   // Observability of each joint (q order): the part of the points' motion that the point-to-plane
   // residuals see, sum w (n . dx/dq)^2 / sum w |dx/dq|^2. Near zero: the links it moves look the same

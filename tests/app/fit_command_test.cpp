@@ -38,8 +38,10 @@ std::string replaceOnce(std::string text, const std::string& from, const std::st
   return text;
 }
 
-// The demo cell with another truth state, the given rough base, coarser stations (test time).
-fs::path writeCell(const fs::path& dir, const std::string& rough_base, const std::string& truth_joints) {
+// The demo cell with another truth state, the given rough base, coarser stations (test time)
+// unless `demo_density`.
+fs::path writeCell(const fs::path& dir, const std::string& rough_base, const std::string& truth_joints,
+                   bool demo_density = false) {
   std::string yaml = test::readFileBytes(test::sourceDir() / "scenarios/demo/cell.yaml");
   yaml = replaceOnce(yaml, "../../assets/robots/ht_r6/ht_r6.urdf",
                      (test::sourceDir() / "assets/robots/ht_r6/ht_r6.urdf").string());
@@ -48,7 +50,7 @@ fs::path writeCell(const fs::path& dir, const std::string& rough_base, const std
                      truth_joints);
   yaml = replaceOnce(yaml, "  - {name: weld_fixture, robot: r1, file: programs/weld_fixture.yaml}\n", "");
   yaml = replaceOnce(yaml, "programs:\n", "");
-  for (int i = 0; i < 3; ++i) yaml = replaceOnce(yaml, "step_deg: 0.07", "step_deg: 0.16");
+  for (int i = 0; i < 3 && !demo_density; ++i) yaml = replaceOnce(yaml, "step_deg: 0.07", "step_deg: 0.16");
   const fs::path cell = dir / "cell.yaml";
   std::ofstream(cell) << yaml;
   return cell;
@@ -80,8 +82,9 @@ struct Scores {
   bool converged = false;
 };
 
-Scores fitAndEval(const fs::path& dir, const std::string& rough_base, const std::string& truth_joints) {
-  const fs::path cell = writeCell(dir, rough_base, truth_joints);
+Scores fitAndEval(const fs::path& dir, const std::string& rough_base, const std::string& truth_joints,
+                  bool demo_density = false) {
+  const fs::path cell = writeCell(dir, rough_base, truth_joints, demo_density);
   const TwinRun synth = runTwin("synth " + cell.string() + " --out " + (dir / "synth").string(), dir);
   EXPECT_EQ(synth.status, 0) << synth.err;
   const TwinRun fit = runTwin("fit " + (dir / "synth/cell.yaml").string() + " --out " + (dir / "run").string(), dir);
@@ -122,6 +125,20 @@ TEST(FitCommand, AnotherStateAndTheOppositeOffset) {
   const fs::path dir = test::scratchDir();
   const Scores s = fitAndEval(dir, "base: {xyz: [-0.2, 0.21, -0.04], rpy_deg: [0, 0, -29]}",
                               "joints_deg: {joint_a1: -35, joint_a2: -10, joint_a3: 35, joint_a4: -60, joint_a5: 55, joint_a6: -120}");
+  expectAcceptance(s);
+}
+
+// The gun raised above the wrist (joint_a5 -60, with the arm turned 45 deg to the fixture), at
+// the demo's scan density. The coarse search puts the wrist flip among its candidates; re-swept,
+// its wrist settled at joint_a5 53 deg with the gun matching no scan point, and the refinement's
+// mean cost per correspondence, blind to the gun points it no longer explained, ranked it above
+// the truth (a5 off by 113 deg; 155 with seed 99). Poses are compared by the cost per scan point
+// now, where an unexplained point pays the kernel's limit.
+TEST(FitCommand, RaisedGunIsNotTradedForAPoseThatExplainsLessOfTheScan) {
+  const fs::path dir = test::scratchDir();
+  const Scores s = fitAndEval(dir, "base: {xyz: [0.12, -0.08, 0.0], rpy_deg: [0, 0, 9]}",
+                              "joints_deg: {joint_a1: 45, joint_a2: -35, joint_a3: 35, joint_a4: 10, joint_a5: -60, joint_a6: 0}",
+                              /*demo_density=*/true);
   expectAcceptance(s);
 }
 
