@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "twin/core/error.h"
+#include "twin/core/internal/text_input.h"
 
 namespace twin::internal {
 namespace fs = std::filesystem;
@@ -16,14 +17,14 @@ namespace {
 
 // One OBJ reference "v", "v/vt", "v//vn" or "v/vt/vn" (Wavefront OBJ spec, "Referencing groups of
 // vertices"): positive indices count from 1, negative ones back from the latest element.
-void checkObjIndex(const fs::path& file, long line, const std::string& token, int slot,
+void checkObjIndex(const fs::path& file, long line, std::string_view token, int slot,
                    std::string_view text, long defined_so_far, long total) {
   static const char* kind[3] = {"vertex index", "texture index", "normal index"};
   long value = 0;
   auto r = std::from_chars(text.data(), text.data() + text.size(), value);
   if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
     throw InputError(file.string(), lineRef(line), kind[slot], "an integer index",
-                     "'" + token + "'");
+                     "'" + std::string(token) + "'");
   }
   const bool ok = value > 0 ? value <= total : (value < 0 && -value <= defined_so_far);
   if (!ok) {
@@ -31,7 +32,7 @@ void checkObjIndex(const fs::path& file, long line, const std::string& token, in
                      value == 0 ? "an index from 1 (OBJ indices are 1-based)"
                                 : "1.." + std::to_string(total) + " or -1..-" +
                                       std::to_string(defined_so_far),
-                     "'" + token + "'");
+                     "'" + std::string(token) + "'");
   }
 }
 
@@ -76,21 +77,9 @@ void checkObj(const fs::path& file, const std::string& data) {
       continued = cont;
     }
   }
-  auto tokens = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::size_t i = 0;
-    while (i < s.size()) {
-      while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-      std::size_t j = i;
-      while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j]))) ++j;
-      if (j > i) out.push_back(s.substr(i, j - i));
-      i = j;
-    }
-    return out;
-  };
   long total[3] = {0, 0, 0};
   for (const Line& l : lines) {
-    const auto t = tokens(l.text);
+    const auto t = whitespaceFields(l.text);
     if (t.empty()) continue;
     if (t[0] == "v") ++total[0];
     if (t[0] == "vt") ++total[1];
@@ -98,7 +87,7 @@ void checkObj(const fs::path& file, const std::string& data) {
   }
   long seen[3] = {0, 0, 0};
   for (const Line& l : lines) {
-    const auto t = tokens(l.text);
+    const auto t = whitespaceFields(l.text);
     if (t.empty()) continue;
     if (t[0] == "v") {
       ++seen[0];
@@ -111,7 +100,7 @@ void checkObj(const fs::path& file, const std::string& data) {
         auto r = std::from_chars(t[k].data(), t[k].data() + t[k].size(), v);
         if (r.ec != std::errc() || r.ptr != t[k].data() + t[k].size() || !std::isfinite(v)) {
           throw InputError(file.string(), lineRef(l.number), "vertex coordinate",
-                           "a finite number", "'" + t[k] + "'");
+                           "a finite number", "'" + std::string(t[k]) + "'");
         }
       }
     } else if (t[0] == "vt") {
@@ -121,7 +110,7 @@ void checkObj(const fs::path& file, const std::string& data) {
     } else if (t[0] == "f" || t[0] == "l" || t[0] == "p") {
       const std::size_t need = t[0] == "f" ? 3 : t[0] == "l" ? 2 : 1;
       if (t.size() - 1 < need) {
-        throw InputError(file.string(), lineRef(l.number), "'" + t[0] + "' element",
+        throw InputError(file.string(), lineRef(l.number), "'" + std::string(t[0]) + "' element",
                          "at least " + std::to_string(need) + " vertices",
                          std::to_string(t.size() - 1));
       }

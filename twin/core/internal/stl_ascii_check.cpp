@@ -8,23 +8,6 @@
 #include "twin/core/internal/text_input.h"
 
 namespace twin::internal {
-namespace {
-
-std::vector<std::string_view> blankFields(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    std::size_t j = i;
-    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
-    if (j > i) out.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
-
-}  // namespace
-
 void checkAsciiStl(const std::filesystem::path& file, const std::string& data) {
   const std::string name = file.string();
   long line = 0;
@@ -45,7 +28,7 @@ void checkAsciiStl(const std::filesystem::path& file, const std::string& data) {
   while (pos < data.size()) {
     std::size_t end = data.find_first_of("\r\n", pos);
     if (end == std::string::npos) end = data.size();
-    const std::vector<std::string_view> f = blankFields(std::string_view(data).substr(pos, end - pos));
+    const std::vector<std::string_view> f = whitespaceFields(std::string_view(data).substr(pos, end - pos));
     ++line;
     pos = end + (data.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     if (f.empty()) continue;

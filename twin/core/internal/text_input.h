@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace twin::internal {
 
@@ -16,6 +17,10 @@ std::string readTextFile(const std::filesystem::path& file);
 
 // Spaces and tabs stripped at both ends.
 std::string_view trimBlanks(std::string_view s);
+
+// The runs of non-whitespace characters of `line` (std::isspace on unsigned char), in order: the
+// fields of a line of OBJ or ASCII STL.
+std::vector<std::string_view> whitespaceFields(std::string_view line);
 
 // The whole of `text` as a number, or nullopt: an optional leading '+', no blanks, no trailing
 // characters. Non-finite results ("nan", "inf", overflow) are nullopt too: no input of ours
