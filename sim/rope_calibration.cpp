@@ -68,6 +68,8 @@ double distanceToPolyline(const Eigen::Vector3d& p, const std::vector<Eigen::Vec
   return best;
 }
 
+namespace {
+
 double guessedLength(const RopeSpec& spec) {
   double length = 0.0;
   if (spec.interpolated.size() != spec.centerline.size()) return 0.0;
@@ -77,10 +79,10 @@ double guessedLength(const RopeSpec& spec) {
   return length;
 }
 
-SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
-                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
-                          const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
-                          const RopeCalibrationParams& params, const std::vector<Mesh>& resting_on) {
+SimToScan settleAndCompare(const RobotModel& robot, const RobotColliders& colliders,
+                           const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan, const RopeSpec& spec,
+                           const std::vector<EnvironmentBox>& environment, const RopeCalibrationParams& params,
+                           const std::vector<Mesh>& resting_on) {
   internal::RopeScene scene = internal::buildRopeScene(robot, colliders, T_world_base, q_scan, {spec}, environment,
                                                        sceneSettings(params), resting_on);
   const SettleResult settle = scene.world.settle(params.settle);
@@ -88,9 +90,9 @@ SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& collide
   out.converged = settle.converged;
   out.settled = scene.world.ropeNodes(scene.ropes[0]);
   const std::vector<double>& radius = scene.node_radius[0];
-  const bool flagged = spec.interpolated.size() == spec.centerline.size();
-  std::vector<double> seen, all;
-  std::vector<int> seen_node;
+  const bool flagged = spec.interpolated.size() == spec.centerline.size() && spec.centerline.size() > 1;
+  std::vector<double> d(out.settled.size());
+  std::vector<char> guessed(out.settled.size(), 0);
   for (std::size_t i = 0; i < out.settled.size(); ++i) {
     if (!out.settled[i].allFinite()) {
       out.mean_over_radius = out.max_over_radius = std::numeric_limits<double>::infinity();
@@ -98,29 +100,33 @@ SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& collide
       return out;
     }
     std::size_t segment = 0;
-    const double d = distanceToPolyline(out.settled[i], spec.centerline, &segment) / radius[i];
-    all.push_back(d);
+    d[i] = distanceToPolyline(out.settled[i], spec.centerline, &segment) / radius[i];
     // A node nearest to a bridged span is not compared: where the scan saw no harness the
     // centerline is a straight guess, and a rope sagging below it is not wrong.
-    const bool guessed = flagged && spec.centerline.size() > 1 && spec.interpolated[segment] && spec.interpolated[segment + 1];
-    if (!guessed) seen.push_back(d), seen_node.push_back(static_cast<int>(i));
+    guessed[i] = flagged && spec.interpolated[segment] && spec.interpolated[segment + 1];
   }
-  if (seen.empty()) {  // nothing seen: every node counts
-    seen = all;
-    seen_node.clear();
-    for (std::size_t i = 0; i < all.size(); ++i) seen_node.push_back(static_cast<int>(i));
-  }
+  const bool any_seen = std::find(guessed.begin(), guessed.end(), 0) != guessed.end();  // else all count
   double sum = 0.0;
-  for (std::size_t k = 0; k < seen.size(); ++k) {
-    sum += seen[k];
-    if (seen[k] > out.max_over_radius || out.max_node < 0) {
-      out.max_over_radius = seen[k];
-      out.max_node = seen_node[k];
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (any_seen && guessed[i]) continue;
+    sum += d[i];
+    ++out.compared_nodes;
+    if (d[i] > out.max_over_radius || out.max_node < 0) {
+      out.max_over_radius = d[i];
+      out.max_node = static_cast<int>(i);
     }
   }
-  out.mean_over_radius = sum / static_cast<double>(seen.size());
-  out.compared_nodes = static_cast<int>(seen.size());
+  out.mean_over_radius = sum / static_cast<double>(out.compared_nodes);
   return out;
+}
+
+}  // namespace
+
+SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
+                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
+                          const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
+                          const RopeCalibrationParams& params, const std::vector<Mesh>& resting_on) {
+  return settleAndCompare(robot, colliders, T_world_base, q_scan, spec, environment, params, resting_on);
 }
 
 RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotColliders& colliders,
@@ -141,7 +147,7 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
                                                          sceneSettings(params));
     base.length_m = probe.prepared[0].params.length_m;
   }
-  out.initial = compareWithScan(robot, colliders, T_world_base, q_scan, base, environment, params, resting_on);
+  out.initial = settleAndCompare(robot, colliders, T_world_base, q_scan, base, environment, params, resting_on);
   out.evaluations = 1;
   SimToScan best = out.initial;
   double best_ei = base.material.bending_stiffness_Nm2, best_len = base.length_m;
@@ -151,7 +157,7 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
     s.length_m = len;
     ++out.evaluations;
     try {
-      SimToScan r = compareWithScan(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
+      SimToScan r = settleAndCompare(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
       if (r.mean_over_radius < best.mean_over_radius) {
         best = r;
         best_ei = ei;

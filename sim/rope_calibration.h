@@ -35,7 +35,10 @@
 // radii low everywhere): the synth lays the tree over the elbow loop, and alone the rope sagged
 // through where the loop is. With the other harnesses as fixed tubes and the grid search on EI
 // (the objective has a minimum on either side of the loop), 2026-12-22 `twin demo`: forearm 0.79
-// radii (max 2.3), elbow loop 0.12 (0.03 alone: the tree it carries now holds it down a little).
+// radii (max 2.3), elbow loop 0.12 (0.03 alone: the tree it carries now holds it down a little);
+// after the fit's candidate ranking changed (f6f0555, joints moved by under 0.01 deg), forearm 0.98
+// (max 2.2): the forearm rope never comes to rest against the loop's tube (4-15 cm/s at the 6 s
+// settle cap), so its figure moves with small changes of the scan pose.
 
 #pragma once
 
