@@ -1,10 +1,16 @@
 #include "collision/clearance_sampling.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include "twin/core/kinematics.h"
 
@@ -127,38 +133,72 @@ double pairMargin(const ClearanceSamplingParams& params, std::size_t pair) {
   return params.pair_margin_m.empty() ? params.safety_margin_m : params.pair_margin_m[pair];
 }
 
-void checkCount(double count, std::size_t max_samples) {
-  if (count > double(max_samples)) {
-    throw std::invalid_argument("sampling needs " + std::to_string(std::size_t(count)) + " samples, more than " +
-                                std::to_string(max_samples));
+// Samples taken so far over all blocks, against max_samples.
+class SampleBudget {
+ public:
+  explicit SampleBudget(std::size_t max_samples) : max_(max_samples) {}
+  void take(std::size_t count = 1) {
+    const std::size_t total = used_.fetch_add(count) + count;
+    if (total > max_) {
+      throw std::invalid_argument("sampling needs more than " + std::to_string(max_) + " samples");
+    }
   }
+
+ private:
+  std::size_t max_;
+  std::atomic<std::size_t> used_{0};
+};
+
+// A block's timeline, shaped like the whole one.
+ClearanceTimeline emptyLike(const ClearanceTimeline& whole, double t0) {
+  ClearanceTimeline b;
+  const std::size_t pairs = whole.clearance.size();
+  b.clearance.assign(pairs, {});
+  b.exact.assign(pairs, {});
+  b.at_min.assign(pairs, PairClearance{kInf, {}, {}, false, kInf});
+  b.time_of_min_s.assign(pairs, t0);
+  return b;
 }
 
-// Every pair at every sample of the fine fixed step (the reference).
-void sampleExhaustive(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1,
-                      const ClearanceSamplingParams& params, ClearanceTimeline& out) {
-  const double span = std::max(0.0, t1 - t0);
-  const double count = std::ceil(span / out.step_s - 1e-9) + 1.0;
-  checkCount(count, params.max_samples);
-  const std::size_t n = std::size_t(count);
-  for (std::size_t k = 0; k < n; ++k) out.times_s.push_back(k + 1 == n ? t1 : t0 + double(k) * out.step_s);
-  if (n == 1) out.times_s[0] = t0;
-  for (std::size_t k = 0; k < n; ++k) {
+// Appends block b (the next in time) to the whole timeline; the earlier block's minimum wins ties.
+void append(ClearanceTimeline& whole, ClearanceTimeline&& b) {
+  whole.times_s.insert(whole.times_s.end(), b.times_s.begin(), b.times_s.end());
+  for (std::size_t p = 0; p < whole.clearance.size(); ++p) {
+    whole.clearance[p].insert(whole.clearance[p].end(), b.clearance[p].begin(), b.clearance[p].end());
+    whole.exact[p].insert(whole.exact[p].end(), b.exact[p].begin(), b.exact[p].end());
+    if (b.at_min[p].clearance < whole.at_min[p].clearance) {
+      whole.at_min[p] = b.at_min[p];
+      whole.time_of_min_s[p] = b.time_of_min_s[p];
+    }
+  }
+  whole.measurements += b.measurements;
+  whole.skipped += b.skipped;
+  whole.measure_seconds += b.measure_seconds;
+  whole.state_seconds += b.state_seconds;
+}
+
+// Every pair at every sample of the fine fixed step (the reference), samples [k0, k1) of `times`.
+void sampleExhaustive(CollisionScene& scene, const SceneStateAt& state_at, const std::vector<double>& times,
+                      std::size_t k0, std::size_t k1, const ClearanceSamplingParams& params, ClearanceTimeline& out) {
+  for (std::size_t k = k0; k < k1; ++k) {
+    out.times_s.push_back(times[k]);
     auto t_state = std::chrono::steady_clock::now();
-    scene.setState(state_at(out.times_s[k]));
+    scene.setState(state_at(times[k]));
     out.state_seconds += seconds(t_state);
     const auto t_measure = std::chrono::steady_clock::now();
     for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
-      record(out, p, scene.clearance(int(p), DistanceMethod::kExact, pairMargin(params, p) + params.exact_band_m), out.times_s[k]);
+      record(out, p, scene.clearance(int(p), DistanceMethod::kExact, pairMargin(params, p) + params.exact_band_m), times[k]);
       ++out.measurements;
     }
     out.measure_seconds += seconds(t_measure);
   }
 }
 
-// Conservative advancement (see the header).
-void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1, const PairSpeeds& speeds,
-                    const ClearanceSamplingParams& params, ClearanceTimeline& out) {
+// Conservative advancement (see the header) over [t0, t1], from a measurement of every pair at t0;
+// the sample at t1 only when `with_end` (else the next block takes it).
+void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1, bool with_end,
+                    const PairSpeeds& speeds, const ClearanceSamplingParams& params, SampleBudget& budget_left,
+                    ClearanceTimeline& out) {
   const std::size_t pairs = scene.pairs().size();
   const double tol = params.tolerance_m;
   std::vector<double> last_bound(pairs, -kInf), last_value(pairs, kInf), last_time(pairs, t0), last_refresh(pairs, -kInf),
@@ -167,7 +207,7 @@ void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double 
   double t = t0;
   while (true) {
     out.times_s.push_back(t);
-    checkCount(double(out.times_s.size()), params.max_samples);
+    budget_left.take();
     const auto t_state = std::chrono::steady_clock::now();
     scene.setState(state_at(t));
     out.state_seconds += seconds(t_state);
@@ -215,8 +255,32 @@ void sampleAdaptive(CollisionScene& scene, const SceneStateAt& state_at, double 
     // A sample is always strictly later (float steps near t1 land on t1).
     if (!(next > t)) next = std::nextafter(t, kInf);
     if (t1 - next < 1e-9 * std::max(1.0, std::abs(t1))) next = t1;
+    if (next >= t1 && !with_end) break;
     t = next;
   }
+}
+
+// [t0, t1] cut at t0 + k block_s: the cut depends on the motion alone, never on the thread count.
+std::vector<double> blockEdges(double t0, double t1, double block_s) {
+  std::vector<double> edges = {t0};
+  if (block_s > 0.0) {
+    const double count = std::ceil((t1 - t0) / block_s - 1e-9);
+    if (count > 1e6) throw std::invalid_argument("sampling blocks: more than a million of " + std::to_string(block_s) + " s");
+    for (double k = 1.0; k < count; k += 1.0) edges.push_back(t0 + k * block_s);
+  }
+  edges.push_back(t1);
+  return edges;
+}
+
+// Runs block(scene, k) for every block k in parallel, each worker on its own copy of the scene.
+void forEachBlock(const CollisionScene& scene, std::size_t blocks,
+                  const std::function<void(CollisionScene&, std::size_t)>& block) {
+  tbb::enumerable_thread_specific<std::unique_ptr<CollisionScene>> copies;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::unique_ptr<CollisionScene>& mine = copies.local();
+    if (!mine) mine = std::make_unique<CollisionScene>(scene);
+    for (std::size_t k = range.begin(); k < range.end(); ++k) block(*mine, k);
+  });
 }
 
 }  // namespace
@@ -255,8 +319,34 @@ ClearanceTimeline sampleClearance(CollisionScene& scene, const SceneStateAt& sta
   out.exact.assign(pairs, {});
   out.at_min.assign(pairs, PairClearance{kInf, {}, {}, false, kInf});
   out.time_of_min_s.assign(pairs, t0);
-  if (params.exhaustive) sampleExhaustive(scene, state_at, t0, t1, params, out);
-  else sampleAdaptive(scene, state_at, t0, t1, speeds, params, out);
+  // Blocks of time sampled in parallel and joined in order. The exhaustive samples are the fixed
+  // steps whatever the blocks; the adaptive ones start each block with a measurement of every pair.
+  std::vector<double> times;
+  if (params.exhaustive) {
+    const double count = std::ceil((t1 - t0) / out.step_s - 1e-9) + 1.0;
+    if (count > double(params.max_samples)) {
+      throw std::invalid_argument("sampling needs " + std::to_string(std::size_t(count)) + " samples, more than " +
+                                  std::to_string(params.max_samples));
+    }
+    const std::size_t n = std::size_t(count);
+    for (std::size_t k = 0; k < n; ++k) times.push_back(k + 1 == n ? t1 : t0 + double(k) * out.step_s);
+    if (n == 1) times[0] = t0;
+  }
+  const std::vector<double> edges = blockEdges(t0, t1, params.block_s);
+  const std::size_t blocks = edges.size() - 1;
+  std::vector<ClearanceTimeline> parts(blocks, emptyLike(out, t0));
+  SampleBudget budget(params.max_samples);
+  forEachBlock(scene, blocks, [&](CollisionScene& mine, std::size_t k) {
+    const bool last = k + 1 == blocks;
+    if (params.exhaustive) {
+      auto firstAtOrAfter = [&](double t) { return std::size_t(std::lower_bound(times.begin(), times.end(), t) - times.begin()); };
+      sampleExhaustive(mine, state_at, times, firstAtOrAfter(edges[k]), last ? times.size() : firstAtOrAfter(edges[k + 1]), params, parts[k]);
+    } else {
+      sampleAdaptive(mine, state_at, edges[k], edges[k + 1], last, speeds, params, budget, parts[k]);
+    }
+  });
+  for (ClearanceTimeline& part : parts) append(out, std::move(part));
+  scene.setState(state_at(t1));
   return out;
 }
 

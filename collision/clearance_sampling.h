@@ -63,6 +63,10 @@ struct ClearanceSamplingParams {
   std::size_t max_samples = 5'000'000;
   bool exhaustive = false;
   double exhaustive_step_fraction = 0.25;
+  // The motion is sampled in blocks of this much time, in parallel, each from a measurement of
+  // every pair at its start (adaptive) or on the fixed steps that fall in it (exhaustive). The cut
+  // is fixed by the motion, so the samples are the same with any thread count. <= 0: one block.
+  double block_s = 0.5;
 };
 
 using SceneStateAt = std::function<SceneState(double t)>;
@@ -80,8 +84,8 @@ struct ClearanceTimeline {
   std::vector<double> time_of_min_s;            // per pair
   std::size_t measurements = 0;                 // pair distance queries made
   std::size_t skipped = 0;                      // pair samples filled from the bound
-  double measure_seconds = 0.0;                 // wall time in the distance queries (diagnostic)
-  double state_seconds = 0.0;                   // wall time in state_at + setState (diagnostic)
+  double measure_seconds = 0.0;                 // time in the distance queries, summed over workers (diagnostic)
+  double state_seconds = 0.0;                   // time in state_at + setState, summed over workers (diagnostic)
 };
 
 // The finest step for `tolerance` (see above), at most max_step_s; max_step_s when nothing moves.
@@ -89,7 +93,8 @@ double clearanceSamplingStep(const CollisionScene& scene, const SceneMotion& mot
                              double max_step_s, double* max_relative_speed = nullptr);
 
 // Samples [t0, t1] (the first sample at t0, the last exactly at t1). The scene is left posed at t1.
-// Throws std::invalid_argument when more than max_samples samples would be needed.
+// Throws std::invalid_argument when more than max_samples samples would be needed. state_at is
+// called from several threads at once.
 ClearanceTimeline sampleClearance(CollisionScene& scene, const SceneStateAt& state_at, double t0, double t1,
                                   const SceneMotion& motion, const ClearanceSamplingParams& params);
 

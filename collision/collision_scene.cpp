@@ -175,6 +175,7 @@ CollisionScene::CollisionScene(SceneDescription description, const EnvironmentDi
 
 CollisionScene::~CollisionScene() = default;
 CollisionScene::CollisionScene(CollisionScene&&) noexcept = default;
+CollisionScene::CollisionScene(const CollisionScene& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 CollisionScene& CollisionScene::operator=(CollisionScene&&) noexcept = default;
 
 const SceneDescription& CollisionScene::description() const { return impl_->desc; }

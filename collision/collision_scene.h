@@ -144,6 +144,9 @@ class CollisionScene {
   ~CollisionScene();
   CollisionScene(CollisionScene&&) noexcept;
   CollisionScene& operator=(CollisionScene&&) noexcept;
+  // A copy poses independently of the original (one per worker of a parallel sampling); the FCL
+  // hierarchies, which no query changes, are shared.
+  CollisionScene(const CollisionScene& other);
 
   const SceneDescription& description() const;
   const std::vector<SceneObject>& objects() const;

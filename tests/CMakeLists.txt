@@ -9,7 +9,8 @@ target_include_directories(twin_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(twin_test_support INTERFACE
   TWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TWIN_SHARED_DIR="${TWIN_SHARED_DIR}"
   TWIN_BINARY="$<TARGET_FILE:twin>")
-target_link_libraries(twin_test_support INTERFACE GTest::gtest GTest::gtest_main GTest::gmock)
+# TBB: tests that run a stage with one thread and with two (tbb::global_control).
+target_link_libraries(twin_test_support INTERFACE GTest::gtest GTest::gtest_main GTest::gmock TBB::tbb)
 
 # One executable per test file, so a module's tests build and fail on their own.
 function(twin_add_tests folder lib)

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <cmath>
 
 #include "collision/clearance_sampling.h"
@@ -28,31 +30,48 @@ struct Result {
   std::vector<InterferenceEvent> events;
 };
 
-TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
-  const RobotModel robot = test::demoRobot();
-  const Program program = loadProgram(test::sourceDir() / "scenarios/demo/programs/weld_fixture.yaml", robot);
-  const TimedProgram timed = planProgram(program, robot);
-  std::vector<Eigen::Vector3f> points;
-  test::addDemoFixture(points, 0.0, 0.01, 0.008);
-  const EnvironmentDistanceField field(points, test::demoFieldParams());
-  SceneDescription desc;
-  desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
-  CollisionScene scene(desc, &field);
-
-  SceneMotion motion;
-  Eigen::VectorXd vmax = Eigen::VectorXd::Zero(robot.dof());
-  for (const TimedStep& s : timed.steps) {
-    if (s.profile.cruise_end_s > 0) vmax = vmax.cwiseMax(s.profile.delta.cwiseAbs() / s.profile.cruise_end_s);
-  }
-  motion.joint_speed_max.push_back(vmax * (1 + 1e-9));
-  // Per-span bounds (the ones `twin check` uses): the fast path steps by them, the reference's
-  // fixed step comes from the fastest span of its window.
-  for (const JointSpeedSpan& js : programJointSpeedSpans(timed)) motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {}, {js.velocity}});
-  const SceneStateAt at = [&](double t) {
+// The scenario cell and program, with per-span speed bounds (the ones `twin check` uses): the fast
+// path steps by them, the reference's fixed step comes from the fastest span of its window.
+struct DemoFixtureCell {
+  RobotModel robot = test::demoRobot();
+  TimedProgram timed = planProgram(loadProgram(test::sourceDir() / "scenarios/demo/programs/weld_fixture.yaml", robot), robot);
+  EnvironmentDistanceField field{fixturePoints(), test::demoFieldParams()};
+  CollisionScene scene{description(robot), &field};
+  SceneMotion motion = speedBounds(timed, robot);
+  SceneStateAt at = [this](double t) {
     SceneState s;
     s.q.push_back(timed.position(t));
     return s;
   };
+
+  static std::vector<Eigen::Vector3f> fixturePoints() {
+    std::vector<Eigen::Vector3f> points;
+    test::addDemoFixture(points, 0.0, 0.01, 0.008);
+    return points;
+  }
+  static SceneDescription description(const RobotModel& robot) {
+    SceneDescription desc;
+    desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
+    return desc;
+  }
+  static SceneMotion speedBounds(const TimedProgram& timed, const RobotModel& robot) {
+    SceneMotion motion;
+    Eigen::VectorXd vmax = Eigen::VectorXd::Zero(robot.dof());
+    for (const TimedStep& s : timed.steps) {
+      if (s.profile.cruise_end_s > 0) vmax = vmax.cwiseMax(s.profile.delta.cwiseAbs() / s.profile.cruise_end_s);
+    }
+    motion.joint_speed_max.push_back(vmax * (1 + 1e-9));
+    for (const JointSpeedSpan& js : programJointSpeedSpans(timed)) motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {}, {js.velocity}});
+    return motion;
+  }
+};
+
+TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
+  DemoFixtureCell cell;
+  CollisionScene& scene = cell.scene;
+  const TimedProgram& timed = cell.timed;
+  const SceneMotion& motion = cell.motion;
+  const SceneStateAt& at = cell.at;
   const double margin = 0.05, tolerance = 0.02;
   auto run = [&](bool exhaustive, double t0, double t1) {
     ClearanceSamplingParams p;
@@ -109,6 +128,41 @@ TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
       EXPECT_GT(f.min_clearance_m, margin - tolerance) << f.a.name << " - " << f.b.name;
     }
   }
+}
+
+// The blocks of time are sampled in parallel: one thread or two give the same timeline, value for
+// value. And the exhaustive reference, whose samples are the fixed steps whatever the blocks, is the
+// same with one block as with many.
+TEST(ClearanceSampling, ParallelBlocksGiveTheSameTimelineWithAnyThreadCount) {
+  DemoFixtureCell cell;
+  auto sample = [&](int threads, bool exhaustive, double block_s, double t1) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    ClearanceSamplingParams p;
+    p.tolerance_m = 0.02;
+    p.exhaustive = exhaustive;
+    p.block_s = block_s;
+    return sampleClearance(cell.scene, cell.at, 0.0, t1, cell.motion, p);
+  };
+  auto expectSame = [](const ClearanceTimeline& a, const ClearanceTimeline& b) {
+    ASSERT_EQ(a.times_s, b.times_s);
+    EXPECT_EQ(a.clearance, b.clearance);
+    EXPECT_EQ(a.exact, b.exact);
+    EXPECT_EQ(a.time_of_min_s, b.time_of_min_s);
+    EXPECT_EQ(a.measurements, b.measurements);
+    ASSERT_EQ(a.at_min.size(), b.at_min.size());
+    for (std::size_t p = 0; p < a.at_min.size(); ++p) {
+      EXPECT_EQ(a.at_min[p].clearance, b.at_min[p].clearance);
+      EXPECT_EQ(a.at_min[p].witness_a, b.at_min[p].witness_a);
+    }
+  };
+  const double duration = cell.timed.duration();
+  ASSERT_GT(duration, 4.0 * ClearanceSamplingParams{}.block_s);  // several blocks
+  const ClearanceTimeline one = sample(1, false, ClearanceSamplingParams{}.block_s, duration);
+  expectSame(one, sample(2, false, ClearanceSamplingParams{}.block_s, duration));
+  // Every pair is measured at each block's start, so the blocks are visible in the count.
+  EXPECT_GT(one.measurements, sample(1, false, 0.0, duration).measurements);
+  const double window = std::min(duration, 0.25);  // the reference is slow
+  expectSame(sample(1, true, 0.0, window), sample(2, true, 0.1, window));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // slower than the sum of their speeds in the world.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "collision/clearance_sampling.h"
@@ -218,6 +219,7 @@ TEST(PairSpeedBound, SamplingHoldsEachPairToItsOwnMargin) {
     for (std::uint8_t e : t.exact[pair]) n += e;
     return n;
   };
+  const int blocks = int(std::ceil(1.0 / p.block_s));
   int moving_inside = 0;
   for (std::size_t k = 0; k < scene.pairs().size(); ++k) {
     const std::string name = scene.ref(scene.pairs()[k].a).name + " - " + scene.ref(scene.pairs()[k].b).name;
@@ -226,8 +228,9 @@ TEST(PairSpeedBound, SamplingHoldsEachPairToItsOwnMargin) {
     EXPECT_LE(exactCount(held_to_self, k), 12) << name;
     for (double c : held_to_self.clearance[k]) EXPECT_GT(c, 0.0) << name;
     // Held to the safety margin, a pair inside it that moves is measured whenever it may have
-    // closed by the tolerance: far more often than the refreshes.
-    if (held_to_safety.at_min[k].clearance < p.safety_margin_m - p.tolerance_m && exactCount(held_to_safety, k) > 1) {
+    // closed by the tolerance: far more often than the refreshes. (One that stands is measured
+    // once per block of the sampling.)
+    if (held_to_safety.at_min[k].clearance < p.safety_margin_m - p.tolerance_m && exactCount(held_to_safety, k) > blocks) {
       ++moving_inside;
       EXPECT_GT(exactCount(held_to_safety, k), 2 * 12) << name;
     }
