@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <optional>
+
+#include <tbb/parallel_for.h>
 
 #include "sim/internal/rope_scene.h"
 #include "twin/core/error.h"
@@ -20,14 +24,16 @@ internal::RopeSceneSettings sceneSettings(const RopeCalibrationParams& p) {
   return s;
 }
 
-// Golden-section minimisation of f on [lo, hi] with exactly `evaluations` calls (>= 2);
-// returns the best argument seen and its value.
+// Golden-section minimisation on [lo, hi] with exactly `evaluations` evaluations (>= 2); f takes
+// a batch of arguments and returns their values (the first two probes are one batch: they are
+// independent). Returns the best argument seen and its value.
 template <class F>
 std::pair<double, double> goldenSection(double lo, double hi, int evaluations, F&& f) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = lo, b = hi;
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
-  double f1 = f(x1), f2 = f(x2);
+  const std::vector<double> first = f(std::vector<double>{x1, x2});
+  double f1 = first[0], f2 = first[1];
   double best_x = f1 <= f2 ? x1 : x2, best_f = std::min(f1, f2);
   for (int k = 2; k < evaluations; ++k) {
     if (f1 <= f2) {
@@ -35,14 +41,14 @@ std::pair<double, double> goldenSection(double lo, double hi, int evaluations, F
       x2 = x1;
       f2 = f1;
       x1 = b - g * (b - a);
-      f1 = f(x1);
+      f1 = f(std::vector<double>{x1})[0];
       if (f1 < best_f) best_f = f1, best_x = x1;
     } else {
       a = x1;
       x1 = x2;
       f1 = f2;
       x2 = a + g * (b - a);
-      f2 = f(x2);
+      f2 = f(std::vector<double>{x2})[0];
       if (f2 < best_f) best_f = f2, best_x = x2;
     }
   }
@@ -147,45 +153,81 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
                                                          sceneSettings(params));
     base.length_m = probe.prepared[0].params.length_m;
   }
-  out.initial = settleAndCompare(robot, colliders, T_world_base, q_scan, base, environment, params, resting_on);
+  // Settles are independent (each builds its own world) and run in parallel, a batch at a time;
+  // the results are taken in the batch's order, so the search is the sequential one whatever the
+  // thread count.
+  struct Probe {
+    double ei = 0.0, len = 0.0;
+    std::optional<SimToScan> result;  // empty: the settle refused the spec (e.g. too short to leave the clamps)
+  };
+  auto settleOne = [&](Probe& probe) {
+    RopeSpec s = base;
+    s.material.bending_stiffness_Nm2 = probe.ei;
+    s.length_m = probe.len;
+    probe.result = settleAndCompare(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
+  };
+  auto settleAll = [&](std::vector<Probe>& probes) {
+    tbb::parallel_for(std::size_t(0), probes.size(), [&](std::size_t i) {
+      try {
+        settleOne(probes[i]);
+      } catch (const InputError&) {
+      }
+    });
+  };
+  const double l0 = base.length_m;
+  const double x_lo = std::log10(params.min_stiffness_Nm2), x_hi = std::log10(params.max_stiffness_Nm2);
+  const int n = params.stiffness_evaluations;
+  const double step = (x_hi - x_lo) / (n - 1);
+  // The spec's own material (its errors are the caller's) and log10(EI) on an even grid, in one batch.
+  std::vector<Probe> grid(std::size_t(n) + 1);
+  grid[0] = {base.material.bending_stiffness_Nm2, l0, std::nullopt};
+  for (int i = 0; i < n; ++i) grid[std::size_t(i) + 1] = {std::pow(10.0, x_lo + step * i), l0, std::nullopt};
+  std::exception_ptr initial_error;
+  tbb::parallel_for(std::size_t(0), grid.size(), [&](std::size_t i) {
+    try {
+      settleOne(grid[i]);
+    } catch (const InputError&) {
+      if (i == 0) initial_error = std::current_exception();
+    }
+  });
+  if (initial_error) std::rethrow_exception(initial_error);
+  out.initial = *grid[0].result;
   out.evaluations = 1;
   SimToScan best = out.initial;
   double best_ei = base.material.bending_stiffness_Nm2, best_len = base.length_m;
-  auto evaluate = [&](double ei, double len) {
-    RopeSpec s = base;
-    s.material.bending_stiffness_Nm2 = ei;
-    s.length_m = len;
+  auto consider = [&](const Probe& probe) {
     ++out.evaluations;
-    try {
-      SimToScan r = settleAndCompare(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
-      if (r.mean_over_radius < best.mean_over_radius) {
-        best = r;
-        best_ei = ei;
-        best_len = len;
-      }
-      return r.mean_over_radius;
-    } catch (const InputError&) {
-      return std::numeric_limits<double>::infinity();  // e.g. too short to leave the clamps
+    if (!probe.result) return std::numeric_limits<double>::infinity();
+    if (probe.result->mean_over_radius < best.mean_over_radius) {
+      best = *probe.result;
+      best_ei = probe.ei;
+      best_len = probe.len;
     }
+    return probe.result->mean_over_radius;
   };
-  const double l0 = base.length_m;
+  auto evaluate = [&](std::vector<Probe> probes) {
+    settleAll(probes);
+    std::vector<double> f;
+    for (const Probe& probe : probes) f.push_back(consider(probe));
+    return f;
+  };
   // log10(EI) on an even grid first, then golden section within a grid step of the best: the
   // objective has several minima where a rope resting on another harness or a link can settle
   // on either side of it, and a golden section over the whole range follows whichever side its
   // first two probes fall on.
   {
-    const double x_lo = std::log10(params.min_stiffness_Nm2), x_hi = std::log10(params.max_stiffness_Nm2);
-    const int n = params.stiffness_evaluations;
-    const double step = (x_hi - x_lo) / (n - 1);
     double best_x = std::log10(best_ei), best_f = best.mean_over_radius;
     for (int i = 0; i < n; ++i) {
-      const double x = x_lo + step * i;
-      const double f = evaluate(std::pow(10.0, x), l0);
-      if (f < best_f) best_f = f, best_x = x;
+      const double f = consider(grid[std::size_t(i) + 1]);
+      if (f < best_f) best_f = f, best_x = x_lo + step * i;
     }
     if (params.stiffness_refinements >= 2) {
       goldenSection(std::max(x_lo, best_x - step), std::min(x_hi, best_x + step), params.stiffness_refinements,
-                    [&](double x) { return evaluate(std::pow(10.0, x), l0); });
+                    [&](const std::vector<double>& xs) {
+                      std::vector<Probe> probes;
+                      for (double x : xs) probes.push_back({std::pow(10.0, x), l0, std::nullopt});
+                      return evaluate(std::move(probes));
+                    });
     }
   }
   if (params.length_evaluations >= 2 && params.length_uncertainty > 0.0) {
@@ -197,7 +239,11 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
     const double hi_seen = l0 * (1.0 + params.length_uncertainty);
     const double hi = hi_seen + params.hidden_length_factor * guessedLength(base);
     const int extra = hi > hi_seen ? static_cast<int>(std::ceil(std::log((hi - lo) / (hi_seen - lo)) / std::log(1.618034))) : 0;
-    goldenSection(lo, hi, params.length_evaluations + extra, [&](double len) { return evaluate(ei, len); });
+    goldenSection(lo, hi, params.length_evaluations + extra, [&](const std::vector<double>& lens) {
+      std::vector<Probe> probes;
+      for (double len : lens) probes.push_back({ei, len, std::nullopt});
+      return evaluate(std::move(probes));
+    });
   }
   out.calibrated = best;
   out.bending_stiffness_Nm2 = best_ei;
