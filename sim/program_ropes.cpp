@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <exception>
 #include <map>
+
+#include <tbb/parallel_for.h>
 
 #include "sim/internal/number_text.h"
 #include "sim/internal/rope_scene.h"
@@ -227,6 +230,67 @@ double ropeTimeStep(double v, double r, double max_step, double fraction) {
   return std::min(max_step, fraction * r / v);
 }
 
+namespace {
+
+SettleResult mergeSettles(const std::vector<const SettleResult*>& parts) {
+  SettleResult m;
+  m.converged = true;
+  for (const SettleResult* s : parts) {
+    m.converged = m.converged && s->converged;
+    m.time_s = std::max(m.time_s, s->time_s);
+    m.steps = std::max(m.steps, s->steps);
+    m.max_node_speed_m_per_s = std::max(m.max_node_speed_m_per_s, s->max_node_speed_m_per_s);
+    m.max_stretch = std::max(m.max_stretch, s->max_stretch);
+    m.min_clearance_m = std::min(m.min_clearance_m, s->min_clearance_m);
+    m.seconds = std::max(m.seconds, s->seconds);
+    m.ropes.insert(m.ropes.end(), s->ropes.begin(), s->ropes.end());
+  }
+  return m;
+}
+
+// Ropes do not collide with each other (no clusters, LIBRARY_NOTES), so each runs in a world of
+// its own, in parallel, with the step rule applied to the links near it alone; the first rope's
+// error in spec order is the one reported.
+ProgramRopesResult simulateEachAlone(const RobotModel& robot, const Eigen::Isometry3d& T_world_base,
+                                     const Eigen::VectorXd& q_scan, const Trajectory& trajectory,
+                                     const std::vector<RopeSpec>& specs, const std::vector<EnvironmentBox>& environment,
+                                     const ProgramRopesParams& p, const RobotColliders& colliders) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::vector<ProgramRopesResult> parts(specs.size());
+  std::vector<std::exception_ptr> errors(specs.size());
+  tbb::parallel_for(std::size_t(0), specs.size(), [&](std::size_t r) {
+    try {
+      parts[r] = simulateProgramRopes(robot, T_world_base, q_scan, trajectory, {specs[r]}, environment, p, &colliders);
+    } catch (...) {
+      errors[r] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  ProgramRopesResult out = parts[0];
+  out.ropes.clear();
+  std::vector<const SettleResult*> scan, start;
+  for (ProgramRopesResult& part : parts) {
+    out.time_step_s = std::min(out.time_step_s, part.time_step_s);
+    out.max_link_speed_m_per_s = std::max(out.max_link_speed_m_per_s, part.max_link_speed_m_per_s);
+    out.steps = std::max(out.steps, part.steps);
+    out.min_step_used_s = std::min(out.min_step_used_s, part.min_step_used_s);
+    out.max_step_used_s = std::max(out.max_step_used_s, part.max_step_used_s);
+    out.bend_radius_limit_m = std::max(out.bend_radius_limit_m, part.bend_radius_limit_m);
+    out.program_seconds = std::max(out.program_seconds, part.program_seconds);
+    scan.push_back(&part.scan_settle);
+    start.push_back(&part.start_settle);
+    for (RopeTrack& t : part.ropes) out.ropes.push_back(std::move(t));
+  }
+  out.scan_settle = mergeSettles(scan);
+  out.start_settle = mergeSettles(start);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+}  // namespace
+
 ProgramRopesResult simulateProgramRopes(const RobotModel& robot, const Eigen::Isometry3d& T_world_base,
                                         const Eigen::VectorXd& q_scan_in, const Trajectory& trajectory,
                                         const std::vector<RopeSpec>& specs,
@@ -237,6 +301,7 @@ ProgramRopesResult simulateProgramRopes(const RobotModel& robot, const Eigen::Is
   RobotColliders own;
   if (!colliders_in) own = RobotColliders(robot, p.colliders);
   const RobotColliders& colliders = colliders_in ? *colliders_in : own;
+  if (specs.size() > 1) return simulateEachAlone(robot, T_world_base, q_scan_in, trajectory, specs, environment, p, colliders);
   const double t0 = trajectory.startTime();
   const Eigen::VectorXd q_start = trajectory.sample(t0);
   const Eigen::VectorXd q_scan = q_scan_in.size() == 0 ? q_start : q_scan_in;

@@ -2,6 +2,10 @@
 // (sim/rope_simulation.h) pinned at clamps on the robot's links, the links following a joint
 // trajectory q(t) through forward kinematics, the scanned environment as static boxes.
 //
+// Worlds. Ropes do not collide with each other (LIBRARY_NOTES: that needs clusters), so each rope
+// runs in a world of its own, the ropes in parallel, and the step rule below sees the links near
+// that rope alone; the result lists them in spec order.
+//
 // Sequence. The world is built at the scan pose q_scan with the ropes on their scanned
 // centerlines and settled there (the scanned routing around the links is kept); the robot then
 // moves from q_scan to q(t0) (smoothstep in joint space, transition_s) and settles again; then the
@@ -103,12 +107,12 @@ struct ProgramRopesResult {
   double report_rate_hz = 0.0;  // 0 when explicit times were given
   double time_step_s = 0.0;     // internal step upper bound from the rule above
   double max_link_speed_m_per_s = 0.0;
-  long steps = 0;               // internal steps along the program
+  long steps = 0;               // internal steps along the program (the most of any rope's world)
   // Step lengths used along the program: the rule applied per report interval to the links near
   // the ropes (at most time_step_s' bound when a fast link is near, up to max_time_step_s).
   double min_step_used_s = 0.0, max_step_used_s = 0.0;
   double bend_radius_limit_m = 0.0;  // the largest limit of the ropes
-  SettleResult scan_settle, start_settle;
+  SettleResult scan_settle, start_settle;  // over the ropes' worlds: converged when all did
   double seconds = 0.0;          // wall time, diagnostic only
   double program_seconds = 0.0;  // wall time of the program part
   std::vector<RopeTrack> ropes;
