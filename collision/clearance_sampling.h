@@ -18,6 +18,10 @@
 //
 // The exhaustive reference measures every pair at every sample of a step `exhaustive_step_fraction`
 // times the tolerance step, with DistanceMethod::kExact (no distance field).
+//
+// Parallel: the motion is cut into blocks of block_s (at t0 + k block_s, whatever the thread
+// count), each sampled on its own copy of the scene as if it were the whole motion (the adaptive
+// path measures every pair at a block's start), and the blocks are joined in time order.
 #pragma once
 
 #include <Eigen/Core>
