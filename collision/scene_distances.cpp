@@ -1,6 +1,8 @@
 // The pair distances of CollisionScene (collision_scene.h) between its objects; against the
 // environment: environment_clearance.cpp.
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/detail/traversal/collision_node.h>
+#include <fcl/narrowphase/detail/traversal/distance/mesh_distance_traversal_node.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -17,15 +19,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // FCL distance between two posed geometries; overlap -> clearance 0 with a contact point as witness
 // on both sides (FCL gives no depth for meshes, LIBRARY_NOTES).
-// With relative_error > 0, FCL's traversal skips every box pair that could improve its answer by no
-// more than that fraction (DistanceRequest::rel_err): the distance is then at most (1 + e) times
-// the true one.
 PairClearance fclDistance(const fcl::CollisionGeometryd* a, const Eigen::Isometry3d& Ta,
-                          const fcl::CollisionGeometryd* b, const Eigen::Isometry3d& Tb, double relative_error = 0.0) {
+                          const fcl::CollisionGeometryd* b, const Eigen::Isometry3d& Tb) {
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;
   request.enable_signed_distance = false;
-  request.rel_err = relative_error;
   fcl::DistanceResultd result;
   fcl::distance(a, Ta, b, Tb, request, result);
   PairClearance out;
@@ -41,6 +39,34 @@ PairClearance fclDistance(const fcl::CollisionGeometryd* a, const Eigen::Isometr
     if (cres.numContacts() > 0) out.witness_a = out.witness_b = cres.getContact(0).pos;
     else out.witness_a = result.nearest_points[0], out.witness_b = result.nearest_points[1];
   }
+  out.lower_bound = out.clearance;
+  return out;
+}
+
+// Distance between two meshes to a relative error e: the traversal skips every box pair that
+// could improve its answer by no more than that fraction, so the result is at most (1 + e) times
+// the true one. Through FCL's traversal node, not fcl::distance: FCL 0.7 copies rel_err and
+// abs_err into the node in its constructor, from a default request, and initialize() does not
+// refresh them, so DistanceRequest::rel_err never reaches the traversal (every "estimate" was an
+// exact query). Both tests of its canStop() must pass, so the absolute one is opened wide.
+// Overlap (or a model FCL will not set up) falls back to fclDistance.
+PairClearance estimatedDistance(const Bvh& a, const Eigen::Isometry3d& Ta, const Bvh& b, const Eigen::Isometry3d& Tb,
+                                double relative_error) {
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  fcl::DistanceResultd result;
+  fcl::detail::MeshDistanceTraversalNodeOBBRSS<double> node;
+  if (!fcl::detail::initialize(node, a, Ta, b, Tb, request, result)) {
+    return fclDistance(&a, Ta, &b, Tb);
+  }
+  node.rel_err = relative_error;
+  node.abs_err = std::numeric_limits<double>::max();
+  fcl::detail::distance(&node);
+  if (!(result.min_distance > 0.0)) return fclDistance(&a, Ta, &b, Tb);
+  PairClearance out;
+  out.clearance = result.min_distance;
+  out.witness_a = result.nearest_points[0];
+  out.witness_b = result.nearest_points[1];
   out.lower_bound = out.clearance;
   return out;
 }
@@ -62,7 +88,7 @@ PairClearance CollisionScene::Impl::meshMesh(int a, int b, double exact_below, b
   const Eigen::Isometry3d& Tb = T_world[std::size_t(b)];
   if (estimate && std::isfinite(exact_below)) {
     // A far pair needs only an estimate: the pruned traversal costs a fraction of the exact one.
-    PairClearance c = fclDistance(ga, Ta, gb, Tb, kEstimateRelativeError);
+    PairClearance c = estimatedDistance(*geometry[std::size_t(a)].bvh, Ta, *geometry[std::size_t(b)].bvh, Tb, kEstimateRelativeError);
     const double lower = c.clearance / (1.0 + kEstimateRelativeError);
     if (lower > exact_below) {
       c.exact = false;

@@ -148,7 +148,7 @@ TEST(EnvironmentClearance, MeshPairEstimatesStayWithinTheirRelativeError) {
   desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
   CollisionScene scene(desc, nullptr);
   std::mt19937 rng(8);
-  int estimated = 0;
+  int estimated = 0, pruned = 0;
   for (int k = 0; k < 12; ++k) {
     scene.setState({{test::randomJointState(robot, rng, 2.5)}, {}});
     for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
@@ -164,9 +164,17 @@ TEST(EnvironmentClearance, MeshPairEstimatesStayWithinTheirRelativeError) {
       EXPECT_LE(c.lower_bound, exact + 1e-9) << what;
       EXPECT_GE(c.clearance, exact - 1e-9) << what;
       EXPECT_LE(c.clearance, (1.0 + kEstimateRelativeError) * exact + 1e-9) << what;
+      // The witnesses lie on the posed meshes, the estimate apart.
+      EXPECT_NEAR((c.witness_a - c.witness_b).norm(), c.clearance, 1e-9) << what;
+      EXPECT_LT(MeshPointDistance(scene.posedMesh(scene.pairs()[p].a)).closest(c.witness_a).distance, 1e-9) << what;
+      EXPECT_LT(MeshPointDistance(scene.posedMesh(scene.pairs()[p].b)).closest(c.witness_b).distance, 1e-9) << what;
+      pruned += c.clearance > exact + 1e-9;
     }
   }
   EXPECT_GT(estimated, 50);
+  // The traversal does stop early for some (FCL prunes on its relative error only when the
+  // absolute one is opened too): else the estimate would cost an exact query.
+  EXPECT_GT(pruned, 0);
 }
 
 }  // namespace
