@@ -163,11 +163,24 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
         by_bound.emplace_back(field.approximate(T * c.centre) - err - c.radius - g.sample_gap, k);
       }
       std::sort(by_bound.begin(), by_bound.end());
+      // A point found near the first cluster bounds the clearance from above (U0): a cluster whose
+      // bound is above U0 covers no surface point that near, nor does any after it, and none of
+      // its samples would be searched below (their field bound is above U0 too). With U0 above
+      // exact_below the first rule has already stopped there, so the answer is the same.
+      double upper_first = kInf;
       for (const auto& [bound, k] : by_bound) {
-        if (bound > exact_below && bound >= lower) break;
+        if ((bound > exact_below && bound >= lower) || bound > upper_first) break;
         const std::size_t from = x.size();
         addMeshSamples(g.clusters[k].begin, g.clusters[k].end);
         lookUp(from);
+        if (from == 0 && x.size() > 0) {
+          std::size_t best = 0;
+          for (std::size_t i = 1; i < x.size(); ++i) {
+            if (field_value[i] - offset[i] < field_value[best] - offset[best]) best = i;
+          }
+          const EnvironmentPoint n = field.nearest(x[best], exact_below + offset[best]);
+          if (n.found) upper_first = n.distance;  // a mesh sample lies on the surface: its distance is a clearance
+        }
       }
     }
     if (lower > exact_below) return notMeasured(estimate, lower);
