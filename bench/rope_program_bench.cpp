@@ -1,11 +1,15 @@
 // Rope simulation speed along a program (issue 8's goal: >= 20x real time): two ropes of 100
 // nodes on the six-axis demo robot (assets/robots/ht_r6), every joint moving sinusoidally for
 // 10 s, reported at 50 Hz. Prints simulated seconds per wall second of the program part (the
-// settles before it are printed separately). Not a test: no assertions.
+// settles before it are printed separately). Not a test: no assertions. The first variant is the
+// product's settings (ProgramRopesParams defaults); the others trade accuracy for speed.
+//
+//   rope_program_bench [variant]   (0-based; default: all)
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "sim/catenary.h"
 #include "sim/program_ropes.h"
@@ -32,7 +36,8 @@ sim::ClampAttachment clampBeside(const RobotModel& robot, const sim::RobotCollid
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const int only = argc > 1 ? std::atoi(argv[1]) : -1;
   const RobotModel robot = loadRobotModel(std::string(TWIN_SOURCE_DIR) + "/assets/robots/ht_r6/ht_r6.urdf");
   const auto c0 = std::chrono::steady_clock::now();
   const sim::RobotColliders colliders(robot);
@@ -85,6 +90,8 @@ int main() {
   for (const Variant& v : {Variant{40, 0.004, 0.002, &colliders, "24"}, Variant{20, 0.008, 0.002, &colliders, "24"},
                            Variant{20, 0.008, 0.002, &coarse, "6"}, Variant{40, 0.004, 0.005, &colliders, "24"},
                            Variant{20, 0.008, 0.005, &colliders, "24"}}) {
+  static int index = -1;
+  if (++index != only && only >= 0) continue;
   sim::ProgramRopesParams p;
   p.report_rate_hz = 50;
   p.max_segment_length_m = 0.02;
