@@ -165,5 +165,22 @@ TEST(ClearanceSampling, ParallelBlocksGiveTheSameTimelineWithAnyThreadCount) {
   expectSame(sample(1, true, 0.0, window), sample(2, true, 0.1, window));
 }
 
+// A motion that needs more samples than max_samples is refused with the limit named, from
+// whichever block runs past it, adaptive or exhaustive.
+TEST(ClearanceSampling, RefusesAMotionThatNeedsMoreThanMaxSamples) {
+  DemoFixtureCell cell;
+  for (bool exhaustive : {false, true}) {
+    ClearanceSamplingParams p;
+    p.exhaustive = exhaustive;
+    p.max_samples = 100;
+    try {
+      sampleClearance(cell.scene, cell.at, 0.0, cell.timed.duration(), cell.motion, p);
+      ADD_FAILURE() << "accepted, exhaustive " << exhaustive;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("100"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace twin
