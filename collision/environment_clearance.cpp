@@ -146,6 +146,14 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
         lower = std::min(lower, field_value[i] - err - offset[i]);
       }
     };
+    // The sample the field puts nearest the scan, of [0, end).
+    auto lowestBound = [&](std::size_t end) {
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < end; ++i) {
+        if (field_value[i] - offset[i] < field_value[best] - offset[best]) best = i;
+      }
+      return best;
+    };
     if (rope) {
       lookUp(0);
     } else {
@@ -174,10 +182,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
         addMeshSamples(g.clusters[k].begin, g.clusters[k].end);
         lookUp(from);
         if (from == 0 && x.size() > 0) {
-          std::size_t best = 0;
-          for (std::size_t i = 1; i < x.size(); ++i) {
-            if (field_value[i] - offset[i] < field_value[best] - offset[best]) best = i;
-          }
+          const std::size_t best = lowestBound(x.size());
           const EnvironmentPoint n = field.nearest(x[best], exact_below + offset[best]);
           if (n.found) upper_first = n.distance;  // a mesh sample lies on the surface: its distance is a clearance
         }
@@ -201,10 +206,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
       upper = std::min(upper, n.distance - radius_of[i]);
       tight = std::min(tight, n.distance - offset[i]);
     };
-    std::size_t first = 0;
-    for (std::size_t i = 1; i < x.size(); ++i) {
-      if (field_value[i] - offset[i] < field_value[first] - offset[first]) first = i;
-    }
+    const std::size_t first = lowestBound(x.size());
     search(first);
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (i != first) search(i);

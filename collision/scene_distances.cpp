@@ -17,6 +17,16 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A separated pair's FCL result (world-frame nearest points).
+PairClearance separated(const fcl::DistanceResultd& result) {
+  PairClearance out;
+  out.clearance = result.min_distance;
+  out.witness_a = result.nearest_points[0];
+  out.witness_b = result.nearest_points[1];
+  out.lower_bound = out.clearance;
+  return out;
+}
+
 // FCL distance between two posed geometries; overlap -> clearance 0 with a contact point as witness
 // on both sides (FCL gives no depth for meshes, LIBRARY_NOTES).
 PairClearance fclDistance(const fcl::CollisionGeometryd* a, const Eigen::Isometry3d& Ta,
@@ -26,19 +36,14 @@ PairClearance fclDistance(const fcl::CollisionGeometryd* a, const Eigen::Isometr
   request.enable_signed_distance = false;
   fcl::DistanceResultd result;
   fcl::distance(a, Ta, b, Tb, request, result);
+  if (result.min_distance > 0.0) return separated(result);
   PairClearance out;
-  if (result.min_distance > 0.0) {
-    out.clearance = result.min_distance;
-    out.witness_a = result.nearest_points[0];
-    out.witness_b = result.nearest_points[1];
-  } else {
-    out.clearance = 0.0;
-    fcl::CollisionRequestd creq(1, true);
-    fcl::CollisionResultd cres;
-    fcl::collide(a, Ta, b, Tb, creq, cres);
-    if (cres.numContacts() > 0) out.witness_a = out.witness_b = cres.getContact(0).pos;
-    else out.witness_a = result.nearest_points[0], out.witness_b = result.nearest_points[1];
-  }
+  out.clearance = 0.0;
+  fcl::CollisionRequestd creq(1, true);
+  fcl::CollisionResultd cres;
+  fcl::collide(a, Ta, b, Tb, creq, cres);
+  if (cres.numContacts() > 0) out.witness_a = out.witness_b = cres.getContact(0).pos;
+  else out.witness_a = result.nearest_points[0], out.witness_b = result.nearest_points[1];
   out.lower_bound = out.clearance;
   return out;
 }
@@ -62,13 +67,7 @@ PairClearance estimatedDistance(const Bvh& a, const Eigen::Isometry3d& Ta, const
   node.rel_err = relative_error;
   node.abs_err = std::numeric_limits<double>::max();
   fcl::detail::distance(&node);
-  if (!(result.min_distance > 0.0)) return fclDistance(&a, Ta, &b, Tb);
-  PairClearance out;
-  out.clearance = result.min_distance;
-  out.witness_a = result.nearest_points[0];
-  out.witness_b = result.nearest_points[1];
-  out.lower_bound = out.clearance;
-  return out;
+  return result.min_distance > 0.0 ? separated(result) : fclDistance(&a, Ta, &b, Tb);
 }
 
 double pointSegmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

@@ -4,16 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <exception>
 #include <map>
-
-#include <tbb/parallel_for.h>
 
 #include "sim/internal/number_text.h"
 #include "sim/internal/rope_scene.h"
 #include "sim/rope_measures.h"
 #include "twin/core/error.h"
 #include "twin/core/kinematics.h"
+#include "twin/core/parallel_each.h"
 
 namespace twin::sim {
 namespace {
@@ -257,17 +255,9 @@ ProgramRopesResult simulateEachAlone(const RobotModel& robot, const Eigen::Isome
                                      const ProgramRopesParams& p, const RobotColliders& colliders) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<ProgramRopesResult> parts(specs.size());
-  std::vector<std::exception_ptr> errors(specs.size());
-  tbb::parallel_for(std::size_t(0), specs.size(), [&](std::size_t r) {
-    try {
-      parts[r] = simulateProgramRopes(robot, T_world_base, q_scan, trajectory, {specs[r]}, environment, p, &colliders);
-    } catch (...) {
-      errors[r] = std::current_exception();
-    }
+  parallelEach(specs.size(), [&](std::size_t r) {
+    parts[r] = simulateProgramRopes(robot, T_world_base, q_scan, trajectory, {specs[r]}, environment, p, &colliders);
   });
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
   ProgramRopesResult out = parts[0];
   out.ropes.clear();
   std::vector<const SettleResult*> scan, start;

@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <optional>
 
-#include <tbb/parallel_for.h>
-
 #include "sim/internal/rope_scene.h"
 #include "twin/core/error.h"
+#include "twin/core/parallel_each.h"
 
 namespace twin::sim {
 namespace {
@@ -85,10 +83,12 @@ double guessedLength(const RopeSpec& spec) {
   return length;
 }
 
-SimToScan settleAndCompare(const RobotModel& robot, const RobotColliders& colliders,
-                           const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan, const RopeSpec& spec,
-                           const std::vector<EnvironmentBox>& environment, const RopeCalibrationParams& params,
-                           const std::vector<Mesh>& resting_on) {
+}  // namespace
+
+SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
+                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
+                          const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
+                          const RopeCalibrationParams& params, const std::vector<Mesh>& resting_on) {
   internal::RopeScene scene = internal::buildRopeScene(robot, colliders, T_world_base, q_scan, {spec}, environment,
                                                        sceneSettings(params), resting_on);
   const SettleResult settle = scene.world.settle(params.settle);
@@ -126,15 +126,6 @@ SimToScan settleAndCompare(const RobotModel& robot, const RobotColliders& collid
   return out;
 }
 
-}  // namespace
-
-SimToScan compareWithScan(const RobotModel& robot, const RobotColliders& colliders,
-                          const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
-                          const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
-                          const RopeCalibrationParams& params, const std::vector<Mesh>& resting_on) {
-  return settleAndCompare(robot, colliders, T_world_base, q_scan, spec, environment, params, resting_on);
-}
-
 RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotColliders& colliders,
                                     const Eigen::Isometry3d& T_world_base, const Eigen::VectorXd& q_scan,
                                     const RopeSpec& spec, const std::vector<EnvironmentBox>& environment,
@@ -164,13 +155,16 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
     RopeSpec s = base;
     s.material.bending_stiffness_Nm2 = probe.ei;
     s.length_m = probe.len;
-    probe.result = settleAndCompare(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
+    probe.result = compareWithScan(robot, colliders, T_world_base, q_scan, s, environment, params, resting_on);
   };
-  auto settleAll = [&](std::vector<Probe>& probes) {
-    tbb::parallel_for(std::size_t(0), probes.size(), [&](std::size_t i) {
+  // A probe the settle refuses has no result; only the spec's own material (first_is_callers) is
+  // the caller's error.
+  auto settleAll = [&](std::vector<Probe>& probes, bool first_is_callers) {
+    parallelEach(probes.size(), [&](std::size_t i) {
       try {
         settleOne(probes[i]);
       } catch (const InputError&) {
+        if (first_is_callers && i == 0) throw;
       }
     });
   };
@@ -178,19 +172,11 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
   const double x_lo = std::log10(params.min_stiffness_Nm2), x_hi = std::log10(params.max_stiffness_Nm2);
   const int n = params.stiffness_evaluations;
   const double step = (x_hi - x_lo) / (n - 1);
-  // The spec's own material (its errors are the caller's) and log10(EI) on an even grid, in one batch.
+  // The spec's own material and log10(EI) on an even grid, in one batch.
   std::vector<Probe> grid(std::size_t(n) + 1);
   grid[0] = {base.material.bending_stiffness_Nm2, l0, std::nullopt};
   for (int i = 0; i < n; ++i) grid[std::size_t(i) + 1] = {std::pow(10.0, x_lo + step * i), l0, std::nullopt};
-  std::exception_ptr initial_error;
-  tbb::parallel_for(std::size_t(0), grid.size(), [&](std::size_t i) {
-    try {
-      settleOne(grid[i]);
-    } catch (const InputError&) {
-      if (i == 0) initial_error = std::current_exception();
-    }
-  });
-  if (initial_error) std::rethrow_exception(initial_error);
+  settleAll(grid, true);
   out.initial = *grid[0].result;
   out.evaluations = 1;
   SimToScan best = out.initial;
@@ -206,7 +192,7 @@ RopeCalibrationResult calibrateRope(const RobotModel& robot, const RobotCollider
     return probe.result->mean_over_radius;
   };
   auto evaluate = [&](std::vector<Probe> probes) {
-    settleAll(probes);
+    settleAll(probes, false);
     std::vector<double> f;
     for (const Probe& probe : probes) f.push_back(consider(probe));
     return f;

@@ -1,9 +1,6 @@
 #include "twin/app/internal/rope_calibration_stage.h"
 
 #include <chrono>
-#include <exception>
-
-#include <tbb/parallel_for.h>
 
 #include "sim/environment_boxes.h"
 #include "sim/harness_geometry.h"
@@ -12,6 +9,7 @@
 #include "twin/app/internal/rope_inputs.h"
 #include "twin/app/internal/twin_json.h"
 #include "twin/core/atomic_file.h"
+#include "twin/core/parallel_each.h"
 
 namespace twin::app {
 namespace {
@@ -63,19 +61,11 @@ RopeCalibrationStageResult calibrateTwinRopes(const std::filesystem::path& twin_
     // Each harness alone (the others fixed as scanned), so they calibrate in parallel; the first
     // harness's error in the twin's order is the one reported.
     std::vector<RopeCalibrationStageEntry> entries(in.specs.size());
-    std::vector<std::exception_ptr> errors(in.specs.size());
-    tbb::parallel_for(std::size_t(0), in.specs.size(), [&](std::size_t k) {
-      try {
-        entries[k].harness_id = in.specs[k].harness_id;
-        const std::vector<Mesh> resting_on = otherHarnesses(twin, in.harness_index[k]);
-        entries[k].result = sim::calibrateRope(in.model, colliders, T_world_root, in.q_scan, in.specs[k], boxes, params, resting_on);
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
+    parallelEach(in.specs.size(), [&](std::size_t k) {
+      entries[k].harness_id = in.specs[k].harness_id;
+      const std::vector<Mesh> resting_on = otherHarnesses(twin, in.harness_index[k]);
+      entries[k].result = sim::calibrateRope(in.model, colliders, T_world_root, in.q_scan, in.specs[k], boxes, params, resting_on);
     });
-    for (const std::exception_ptr& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
     for (std::size_t k = 0; k < in.specs.size(); ++k) {
       RopeCalibrationStageEntry& e = entries[k];
       TwinSimToScan s;
