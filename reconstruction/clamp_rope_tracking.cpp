@@ -133,7 +133,7 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
   const double three_sigma = 3.0 * params_.noise_sigma_m;
   const double slab = params_.slab_factor * r;
   const double lateral = params_.search_factor * r + three_sigma;
-  const double claim = std::max(params_.claim_factor * r, params_.claim_min_m + three_sigma);
+  const double claim = claimBand(params_, r);
   // A harness bends no tighter than its minimum bend radius: per step of length l the direction
   // turns by at most l / R_bend, and the centre leaves the straight line by at most the sagitta
   // of that bend over the slab plus the noise. A track over or along another harness is then not

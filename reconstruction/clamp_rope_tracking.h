@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -48,6 +49,12 @@ struct RopeTrackParams {
   double near_clamp_factor = 5.0;
   double noise_sigma_m = 0.002;
 };
+
+// How far off a tube of `radius` a point may lie and still be claimed by it: |distance from the
+// axis - radius| <= this (m).
+inline double claimBand(const RopeTrackParams& params, double radius) {
+  return std::max(params.claim_factor * radius, params.claim_min_m + 3.0 * params.noise_sigma_m);
+}
 
 struct RopeTrack {
   // kRides: out of a clamp face it followed another harness passing across the face (not kept).

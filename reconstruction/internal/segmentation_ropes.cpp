@@ -1,6 +1,7 @@
 // Segmentation, Sec. 4.3: the harnesses that leave the clamps, tracked out of them
 // (clamp_rope_tracking.h), and what is left of their components.
 #include <algorithm>
+#include <limits>
 #include <map>
 
 #include "reconstruction/clamp_rope_tracking.h"
@@ -43,6 +44,40 @@ std::vector<std::vector<std::uint32_t>> unclaimedPieces(const std::vector<Eigen:
     pieces[it->second].push_back(rest[a]);
   }
   return pieces;
+}
+
+// Distance from x to a polyline (a single centre: to that point).
+double distanceToPolyline(const std::vector<Eigen::Vector3d>& line, const Eigen::Vector3d& x) {
+  if (line.size() == 1) return (x - line.front()).norm();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j + 1 < line.size(); ++j) {
+    const Eigen::Vector3d ab = line[j + 1] - line[j];
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((x - line[j]).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (line[j] + u * ab - x).norm());
+  }
+  return best;
+}
+
+// True when at least half of `piece` lies on the tube of one of `rope`'s tracks: within its radius
+// plus the claim band of its axis. The silhouette of a tracked harness (points its slabs did not
+// claim) lies on its tube; the side of another harness it rests on, seen past it, lies a radius
+// or more farther out.
+bool onRopeTube(const std::vector<std::uint32_t>& piece, const std::vector<Eigen::Vector3f>& pos,
+                const std::vector<RopeTrack>& tracks, const std::vector<std::int32_t>& rope_of_track, std::int32_t rope,
+                const RopeTrackParams& tp) {
+  std::size_t on = 0;
+  for (std::uint32_t k : piece) {
+    const Eigen::Vector3d x = pos[k].cast<double>();
+    for (std::size_t t = 0; t < tracks.size(); ++t) {
+      if (rope_of_track[t] != rope || tracks[t].centerline.empty()) continue;
+      if (distanceToPolyline(tracks[t].centerline, x) <= tracks[t].radius_m + claimBand(tp, tracks[t].radius_m)) {
+        ++on;
+        break;
+      }
+    }
+  }
+  return 2 * on >= piece.size();
 }
 
 }  // namespace
@@ -111,7 +146,8 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
   }
 
   // Left over: pieces of unclaimed points. A piece lying along a harness (its silhouette, points
-  // off the fitted surface: nearly all of them near the harness's claimed points) belongs to it.
+  // off the fitted surface: nearly all of them near the harness's claimed points, and on its
+  // tube) belongs to it.
   // A piece lying along a lost harness and another of its radius at once is where the lost one
   // went on: they are one harness (a branch tracked from its own clamp and lost before it reached
   // the junction).
@@ -153,7 +189,10 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
         partners.push_back(r);
         bridged += count;
       }
-      if (4 * bridged >= 3 * piece.size()) {
+      // Without a partner the piece must also lie on the rope's tube; a piece bridging two ropes
+      // is the span between their tracks' ends, off both centrelines by construction.
+      const bool along = partners.empty() ? onRopeTube(piece, pos, tracks, rope_of_track, best, tp) : true;
+      if (4 * bridged >= 3 * piece.size() && along) {
         for (std::int32_t r : partners) rope_sets.unite(std::uint32_t(r), std::uint32_t(best));
         for (std::uint32_t k : piece) rope_of_point[k] = best;
         continue;

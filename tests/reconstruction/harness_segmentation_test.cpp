@@ -445,7 +445,8 @@ TEST(HarnessSegmentation, Ur10UpperArmPackBesideTheShoulderStaysOnTheUpperArm) {
 // (the tracks out of c3's faces see only the elbow loop and are refused; the tree is found among
 // the free points around c3) and is lost where it rests on the static pack (the piece it leaves
 // bridges it to its other branches). Every dynamic harness keeps its own clamps. Static F1 falls
-// short of the 0.98 of the acceptance: where the tree rests on the pack, pack points go to it.
+// short of the 0.98 of the acceptance: where the tree rests on the pack, its lost track claims
+// pack points (the slivers of pack it leaves beside it are no longer taken for its silhouette).
 // The upper-arm pack is hidden over a few centimetres near the elbow, and the run beyond that gap
 // is fringed by small pieces the tree's track left: the pack is still one segment (it was two,
 // 51 % of its points in the larger, when the gap test looked at the small pieces' own ends).
