@@ -115,11 +115,9 @@ void refineStaticLinks(const PointCloud& cloud, const std::vector<std::size_t>& 
   }
 }
 
-// A harness is a tube: the points within a ball of a few diameters spread along it, and across
-// it they curve around its axis, so even a visible half has depth. A patch of floor or wall is flat:
-// its least principal variance is the range noise alone. Median over up to 64 sample balls of
-// (least variance) / (middle variance); flat below `flat_ratio`.
-double flatness(const PointCloud& cloud, const std::vector<std::size_t>& pts, double ball) {
+}  // namespace
+
+double flatness(const PointCloud& cloud, const std::vector<std::size_t>& pts, double ball, const ScanGeometry& geometry) {
   std::vector<Eigen::Vector3f> pos;
   for (std::size_t i : pts) pos.push_back(cloud.positions[i]);
   const NeighbourSearch search(pos);
@@ -137,15 +135,15 @@ double flatness(const PointCloud& cloud, const std::vector<std::size_t>& pts, do
       const Eigen::Vector3d d = pos[f.index].cast<double>() - mean;
       C += d * d.transpose();
     }
+    C /= double(found.size());
     const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues();  // ascending
-    if (ev[1] > 0) ratios.push_back(ev[0] / ev[1]);
+    const double sigma = geometry.sigmaAt(cloud, pts[k]);
+    if (ev[1] > 0) ratios.push_back((ev[0] - sigma * sigma) / ev[1]);
   }
   if (ratios.empty()) return 1.0;
   std::nth_element(ratios.begin(), ratios.begin() + long(ratios.size() / 2), ratios.end());
   return ratios[ratios.size() / 2];
 }
-
-}  // namespace
 
 double alongLimit(double radius, const DerivedThresholds& th, double diameter_min) {
   return 2.0 * radius + 3.0 * th.sigma + diameter_min / 3.0;
@@ -275,8 +273,8 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
     for (std::size_t i : pts) d.push_back(nearest.distance[i]);
     const double deflection = quantile(std::move(d), params.deflection_quantile);
     if (groups[g].along_limit < 0.0) {
-      const double flat = flatness(cloud, pts, params.harness_diameter_max_m);
-      if (flat < 0.05) continue;  // a patch of floor or wall by the robot: environment (already labelled)
+      const double flat = flatness(cloud, pts, params.harness_diameter_max_m, geometry);
+      if (flat < kFlatRatio) continue;  // a patch of floor or wall by the robot: environment (already labelled)
     }
     const bool tracked_group = groups[g].along_limit >= 0.0;
     const bool dynamic = tracked_group ? deflection > groups[g].along_limit : deflection > th.deflection_threshold;

@@ -38,6 +38,17 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
                        const std::vector<float>& distance, const std::vector<ClampCuttingPlanes>& planes,
                        const std::vector<HarnessClamp>& clamps, const DerivedThresholds& th,
                        double diameter_min);
+// A harness is a tube: the points within a ball of a few diameters spread along it, and across
+// it they curve around its axis, so even a visible half has depth. A patch of floor or wall is flat:
+// its least principal variance is the range noise alone. Median over up to 64 sample balls of radius
+// `ball` of (least variance - sigma^2) / (middle variance), sigma the noise of the ball centre's
+// station: about 0 on a flat patch whatever its size or the noise (a small patch's middle variance
+// is small too, so the bare ratio of a 30-point patch of floor reads like a tube's), 0.06 and more
+// on the tubes of the scenario cells, seen whole or in part (a 24-point piece of an occluded pack).
+// Flat below kFlatRatio.
+constexpr double kFlatRatio = 0.03;
+double flatness(const PointCloud& cloud, const std::vector<std::size_t>& pts, double ball, const ScanGeometry& geometry);
+
 // Sec. 4.3: a harness of radius r whose deflection stays within this lies along its link.
 double alongLimit(double radius, const DerivedThresholds& th, double diameter_min);
 
