@@ -391,6 +391,28 @@ std::vector<double> radiusErrorsRelative(const std::vector<CenterlineBranch>& tr
   return out;
 }
 
+std::vector<bool> seenCenterlineSamples(const std::vector<CenterlineBranch>& truth,
+                                        const std::vector<Eigen::Vector3f>& points) {
+  checkBranches(truth, "truth");
+  std::vector<Eigen::Vector3d> samples;
+  for (const CenterlineBranch& b : truth) samples.insert(samples.end(), b.centerline.begin(), b.centerline.end());
+  std::vector<bool> seen(samples.size(), false);
+  for (const Eigen::Vector3f& pf : points) {
+    const Eigen::Vector3d p = pf.cast<double>();
+    std::size_t best = 0;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double d2 = (samples[i] - p).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = i;
+      }
+    }
+    if (!samples.empty()) seen[best] = true;
+  }
+  return seen;
+}
+
 std::vector<double> centerlineErrorsOverRadius(const std::vector<CenterlineBranch>& truth,
                                                const std::vector<CenterlineBranch>& found) {
   checkBranches(truth, "truth");

@@ -185,6 +185,14 @@ std::vector<double> radiusErrorsRelative(const std::vector<CenterlineBranch>& tr
 std::vector<double> centerlineErrorsOverRadius(const std::vector<CenterlineBranch>& truth,
                                                const std::vector<CenterlineBranch>& found);
 
+// Per truth sample (branch by branch, in the order of centerlineErrorsOverRadius): whether the scan
+// saw its cross-section, i.e. some of the harness's scanned points are nearer to this sample than
+// to any other of the harness's samples. A harness seen over part of its length (the rest hidden
+// behind the robot or another harness) can be reconstructed there only; its errors over the seen
+// samples tell the method's accuracy, the fraction seen tells how much of it the scan showed.
+std::vector<bool> seenCenterlineSamples(const std::vector<CenterlineBranch>& truth,
+                                        const std::vector<Eigen::Vector3f>& points);
+
 // Truth <-> found harness pairs: every pair whose meanCenterlineDistance is at most
 // `max_mean_distance_m` is a candidate; candidates are taken greedily from the smallest distance
 // up (ties: lower truth index, then lower found index), each harness used at most once.

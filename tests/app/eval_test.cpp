@@ -291,6 +291,10 @@ TEST(TwinEval, FullReportHasEveryFigure) {
   EXPECT_EQ(h0["surface_distance_mm"]["points"], 160);
   EXPECT_NEAR(h0["centerline_error_over_radius"]["mean"].get<double>(), 0.05, 1e-9);
   EXPECT_NEAR(h0["centerline_error_over_radius"]["max"].get<double>(), 0.05, 1e-9);
+  // The scan saw five rings of it (z = 0.1, 0.3, ... 0.9): the samples there, of 21.
+  EXPECT_NEAR(h0["seen_fraction"].get<double>(), 5.0 / 21.0, 1e-9);
+  EXPECT_NEAR(h0["centerline_error_over_radius_seen"]["mean"].get<double>(), 0.05, 1e-9);
+  EXPECT_NEAR(h0["centerline_error_over_radius_seen"]["max"].get<double>(), 0.05, 1e-9);
   EXPECT_EQ(h0["ends"], Json({{"truth", 2}, {"found", 2}}));
   EXPECT_EQ(h0["junctions"], Json({{"truth", 0}, {"found", 0}}));
   const Json& h1 = doc["harnesses"][1];

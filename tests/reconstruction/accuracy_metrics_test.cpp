@@ -313,6 +313,31 @@ TEST(HarnessMetrics, BranchedHarnessUsesEveryBranch) {
   }
 }
 
+// A tree of two branches, points scanned around three of its samples (one of them where the branch
+// leaves the trunk, at the trunk's own sample there): those samples are seen, the others not,
+// branch by branch in order; with no point nothing is.
+TEST(HarnessMetrics, SeenSamplesAreThoseNearestToSomeScannedPoint) {
+  std::vector<CenterlineBranch> tree(2);
+  for (int i = 0; i <= 4; ++i) {
+    tree[0].centerline.emplace_back(0.1 * i, 0, 0);
+    tree[0].radius.push_back(0.01);
+    tree[1].centerline.emplace_back(0.2, 0.1 * (i + 1), 0);
+    tree[1].radius.push_back(0.01);
+  }
+  std::vector<Eigen::Vector3f> points;
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2 * std::numbers::pi * k / 8;
+    const Eigen::Vector3d around(0, 0.01 * std::cos(a), 0.01 * std::sin(a));
+    points.push_back((Eigen::Vector3d(0.01, 0, 0) + around).cast<float>());      // trunk sample 0
+    points.push_back((Eigen::Vector3d(0.2, -0.005, 0) + 0.5 * around).cast<float>());  // trunk sample 2
+    points.push_back((Eigen::Vector3d(0.2, 0.3, 0) + 0.5 * around.reverse()).cast<float>());  // branch sample 2
+  }
+  const std::vector<bool> seen = seenCenterlineSamples(tree, points);
+  EXPECT_EQ(seen, (std::vector<bool>{true, false, true, false, false, false, false, true, false, false}));
+  EXPECT_EQ(seenCenterlineSamples(tree, {}), std::vector<bool>(10, false));
+  EXPECT_THROW(seenCenterlineSamples({}, points), std::invalid_argument);
+}
+
 TEST(HarnessMetrics, MatchingTakesTheSmallestMeanDistanceAndGates) {
   const auto t0 = straightHarness(11, 0.02, Eigen::Vector3d(0, 0, 0));
   const auto t1 = straightHarness(11, 0.02, Eigen::Vector3d(1, 0, 0));

@@ -177,8 +177,24 @@ HarnessSection evalHarnessSection(const std::vector<HarnessRecord>& truth, const
       // No truth point of this harness (fully occluded): no surface figure.
     }
 
-    const auto over = summarize(centerlineErrorsOverRadius(t.branches, f.branches));
+    const std::vector<double> errors = centerlineErrorsOverRadius(t.branches, f.branches);
+    const auto over = summarize(errors);
     j["centerline_error_over_radius"] = Json{{"mean", over->mean}, {"max", over->max}};
+    // The same over the samples the scan saw, and how many it saw (none: no figure).
+    if (truth_labels) {
+      const auto it = harness_points.find({harnessLabel(t), std::int32_t(t.id)});
+      const std::vector<bool> seen =
+          seenCenterlineSamples(t.branches, it != harness_points.end() ? it->second : std::vector<Eigen::Vector3f>{});
+      if (seen.size() != errors.size()) throw InternalError("eval: seen samples and centerline errors differ in count");
+      std::vector<double> seen_errors;
+      for (std::size_t i = 0; i < errors.size(); ++i) {
+        if (seen[i]) seen_errors.push_back(errors[i]);
+      }
+      j["seen_fraction"] = double(seen_errors.size()) / double(errors.size());
+      if (const auto seen_stats = summarize(seen_errors)) {
+        j["centerline_error_over_radius_seen"] = Json{{"mean", seen_stats->mean}, {"max", seen_stats->max}};
+      }
+    }
     j["ends"] = Json{{"truth", t.ends}, {"found", f.ends}};
     j["junctions"] = Json{{"truth", t.junctions}, {"found", f.junctions}};
     out.harnesses.push_back(j);

@@ -23,6 +23,9 @@
 //   surface_distance_mm {mean, rms, max, points} from the truth points of the harness (label and
 //   instance in labels.ply) to the found mesh (paper Table 4; absent without a mesh or points);
 //   centerline_error_over_radius {mean, max} (truth sample to found centerline / truth radius);
+//   with truth labels: seen_fraction (of the truth samples, those nearest to some scanned point of
+//   the harness: the part the scan saw) and centerline_error_over_radius_seen {mean, max} over those
+//   (absent when none was seen);
 //   ends and junctions {truth, found} (counts; only truth when not found).
 //   Matching: the mean distance from a truth harness's centerline samples to a found centerline
 //   is the cost; pairs are taken greedily from the smallest cost up, one to one, up to
