@@ -245,6 +245,7 @@ SegmentationResult segmentHarnesses(const PointCloud& cloud, const std::vector<P
   // Steps 3-5: classes, static and dynamic segments, joint planes.
   t = Clock::now();
   segmentation::classifySegments(cloud, component, count, nearest, geometry, tree, clamps, result, th, params);
+  if (params.infer_hidden_ends) segmentation::inferHiddenEnds(cloud, result);
   diag.classification_s = since(t);
 
   // Mixed pixels beyond the harnesses: a return from between two surfaces at a depth edge lies on

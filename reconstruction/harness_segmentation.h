@@ -66,6 +66,10 @@ struct HarnessSegment {
   // clamp order; more than two for a branched harness.
   std::vector<int> clamps;
   bool unknown_ends = false;  // dynamic with fewer than two clamps found
+  // Of `clamps`, those the scan did not show holding it: a dynamic segment seen out of one clamp
+  // whose other end is hidden, taken to run to the free clamp its open end points to
+  // (SegmentationParams::infer_hidden_ends). Empty when every clamp was seen.
+  std::vector<int> inferred_clamps;
   std::int32_t component = -1;  // static pieces of one harness on several links share it
   std::size_t points = 0;
   double deflection_m = 0.0;  // the deflection quantile of its component (m)

@@ -39,7 +39,7 @@ SegmentationParams segmentationParamsFrom(const StageParams& s) {
                     "link_distance_max_m", "link_height_sigmas", "noise_sigma_m", "height_radius_m",
                     "edge_spacing_factor", "bridge_radius_m", "static_gap_max_m", "noise_min_points", "touch_distance_m",
                     "deflection_threshold_m", "deflection_quantile", "clamp_tolerance_m", "clamp_reach_m",
-                    "clamp_min_points", "joint_plane_radius_m"});
+                    "clamp_min_points", "infer_hidden_ends", "joint_plane_radius_m"});
   SegmentationParams p;
   readPositive(s, "harness_diameter_min_m", p.harness_diameter_min_m, false);
   readPositive(s, "harness_diameter_max_m", p.harness_diameter_max_m, false);
@@ -70,6 +70,7 @@ SegmentationParams segmentationParamsFrom(const StageParams& s) {
   readPositive(s, "clamp_tolerance_m", p.clamp_tolerance_m, true);
   readPositive(s, "clamp_reach_m", p.clamp_reach_m, true);
   readCount(s, "clamp_min_points", p.clamp_min_points, 1);
+  p.infer_hidden_ends = s.getBool("infer_hidden_ends", p.infer_hidden_ends);
   readPositive(s, "joint_plane_radius_m", p.joint_plane_radius_m, false);
   return p;
 }

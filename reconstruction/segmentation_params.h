@@ -66,6 +66,11 @@ struct SegmentationParams {
   double clamp_tolerance_m = 0.0;
   double clamp_reach_m = 0.0;
   std::int64_t clamp_min_points = 3;
+  // A dynamic segment seen out of one clamp only, its other end hidden (behind the robot or
+  // another harness), is taken to run to a clamp that holds no segment, when its open end lies
+  // nearer that clamp than its own clamp does: dress packs run from clamp to clamp. The twin marks
+  // that clamp as inferred (HarnessSegment::inferred_clamps) and the rope can then be simulated.
+  bool infer_hidden_ends = true;
 
   // Sec. 4.2: a joint's cutting plane slices the static harness points within this distance of
   // where the joint axis meets the harness (the cross-section of a large arm plus a harness).

@@ -49,6 +49,12 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
 constexpr double kFlatRatio = 0.03;
 double flatness(const PointCloud& cloud, const std::vector<std::size_t>& pts, double ball, const ScanGeometry& geometry);
 
+// SegmentationParams::infer_hidden_ends on result.segments (labels, instances and clamp planes
+// filled): each dynamic segment with one clamp gets the free clamp (held by no dynamic segment)
+// nearest its open end (its point farthest from its clamp), when that end lies nearer the free
+// clamp than its own clamp does; pairs are taken nearest first, each clamp once.
+void inferHiddenEnds(const PointCloud& cloud, SegmentationResult& result);
+
 // Sec. 4.3: a harness of radius r whose deflection stays within this lies along its link.
 double alongLimit(double radius, const DerivedThresholds& th, double diameter_min);
 

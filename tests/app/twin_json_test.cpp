@@ -48,6 +48,7 @@ TwinDescription sample() {
   h.robot = "r1";
   h.parent_links = {"link_2"};
   h.clamps = {"c1"};
+  h.inferred_clamps = {"c1"};  // its end there hidden from the scan
   h.frame = {"r1", "link_2", c.T_world_clamp};
   h.length_m = 1.1;
   TwinBranch b;
@@ -113,6 +114,8 @@ TEST(TwinJson, RoundTripKeepsEveryField) {
   EXPECT_EQ(h.id, 3);
   EXPECT_EQ(h.kind, "dynamic");
   EXPECT_EQ(h.clamps, std::vector<std::string>{"c1"});
+  EXPECT_EQ(h.inferred_clamps, std::vector<std::string>{"c1"});
+  EXPECT_TRUE(back.harnesses[1].inferred_clamps.empty());
   ASSERT_EQ(h.branches.size(), 1u);
   for (std::size_t i = 0; i < 5; ++i) {
     // 0.1 um quantum: well below the 0.01 mm the file promises.
@@ -201,7 +204,16 @@ TEST(TwinJson, NonRigidPoseNamesItsPath) {
 }
 
 TEST(TwinJson, HarnessOnAnUnknownClampNamesItsPath) {
-  expectBad([](auto& d) { d["harnesses"][0]["clamps"][0] = "c9"; }, "harnesses[0].clamps[0]");
+  expectBad(
+      [](auto& d) {
+        d["harnesses"][0]["clamps"][0] = "c9";
+        d["harnesses"][0].erase("inferred_clamps");
+      },
+      "harnesses[0].clamps[0]");
+}
+
+TEST(TwinJson, InferredClampNotAmongTheHarnessClampsNamesItsPath) {
+  expectBad([](auto& d) { d["harnesses"][0]["inferred_clamps"][0] = "c2"; }, "harnesses[0].inferred_clamps");
 }
 
 TEST(TwinJson, MismatchedRadiusCountNamesItsPath) {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <random>
 
+#include "test_clamps.h"
 #include "twin/core/mesh_primitives.h"
 
 namespace twin {
@@ -34,16 +35,7 @@ TEST(FitCircleCentre, RecoversTheCentreOfAHalfSeenArc) {
   EXPECT_EQ(fitCircleCentre({pts[0], pts[1]}, r, Eigen::Vector2d(1, 2), 0.006, r), Eigen::Vector2d(1, 2));
 }
 
-ClampCuttingPlanes clampAt(const Eigen::Vector3d& at, double yaw, int index) {
-  HarnessClamp c;
-  c.name = "c" + std::to_string(index);
-  c.body = Eigen::AlignedBox3d(Eigen::Vector3d(-0.018, -0.045, -0.045), Eigen::Vector3d(0.018, 0.045, 0.045));
-  c.bore_radius_m = 0.025;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = at;
-  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return clampCuttingPlanes(c, T, index);
-}
+ClampCuttingPlanes clampAt(const Eigen::Vector3d& at, double yaw, int index) { return test::ringClampAt(at, yaw, index); }
 
 // Surface points of a tube of radius r around `axis(s)`, s in [s0, s1], every `step` along it and
 // every 12 degrees around it; `skip(p)` drops points (inside another tube).

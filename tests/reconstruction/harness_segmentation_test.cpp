@@ -477,6 +477,46 @@ TEST(HarnessSegmentation, DemoAtTrueStateKeepsEveryDynamicHarnessOnItsClamps) {
   EXPECT_EQ(checked, 1u);
 }
 
+// scenarios/demo_occluded: from its one station, behind a fence and a pillar, the half of the elbow
+// loop next to clamp c1 is hidden (39 % of its centerline is seen), so the scan shows it leaving
+// c2 only. Its hidden end is c1, the clamp that holds nothing else: the truth's
+// clamps, with c1 marked inferred. Without the inference it has c2 alone (and no rope).
+TEST(HarnessSegmentation, OccludedLoopRunsToTheClampThatHoldsNothingElse) {
+  const fs::path dir = test::scratchDir();
+  const Cell c = synthesize(test::sourceDir() / "scenarios/demo_occluded/cell.yaml", dir);
+  std::size_t loop = 0;
+  for (; loop < c.harnesses.size() && c.harnesses[loop].name != "elbow_loop"; ++loop) {
+  }
+  ASSERT_LT(loop, c.harnesses.size());
+  auto clampIndex = [&](const std::string& name) {
+    for (std::size_t k = 0; k < c.clamps.size(); ++k) {
+      if (c.clamps[k].name == name) return int(k);
+    }
+    return -1;
+  };
+  for (const bool infer : {true, false}) {
+    SegmentationParams p;
+    p.infer_hidden_ends = infer;
+    const SegmentationResult r = segmentHarnesses(c.scan, c.robots, c.clamps, p);
+    std::map<std::int32_t, std::size_t> in_segment;
+    for (std::size_t i = 0; i < c.truth.size(); ++i) {
+      if (c.truth.label[i] == 3 && c.truth.instance[i] == std::int32_t(loop) && r.label[i] == 3) ++in_segment[r.instance[i]];
+    }
+    ASSERT_FALSE(in_segment.empty());
+    const auto best = std::max_element(in_segment.begin(), in_segment.end(),
+                                       [](const auto& a, const auto& b) { return a.second < b.second; });
+    const HarnessSegment& s = r.segments.at(std::size_t(best->first));
+    EXPECT_TRUE(s.unknown_ends);
+    if (infer) {
+      EXPECT_EQ(s.clamps, (std::vector<int>{clampIndex("c1"), clampIndex("c2")}));
+      EXPECT_EQ(s.inferred_clamps, (std::vector<int>{clampIndex("c1")}));
+    } else {
+      EXPECT_EQ(s.clamps, (std::vector<int>{clampIndex("c2")}));
+      EXPECT_TRUE(s.inferred_clamps.empty());
+    }
+  }
+}
+
 TEST(HarnessSegmentation, RefusesInconsistentInput) {
   RobotModel m;
   m.links.resize(1);
@@ -511,7 +551,10 @@ TEST(SegmentationParams, DefaultsFollowFromTheHarnessDiameter) {
 
 TEST(SegmentationParams, OverridesAreRead) {
   const SegmentationParams p = segmentationParamsFrom(
-      cellWithStage("{harness_diameter_max_m: 0.08, deflection_threshold_m: 0.2, noise_min_points: 25}").stage("segmentation"));
+      cellWithStage("{harness_diameter_max_m: 0.08, deflection_threshold_m: 0.2, noise_min_points: 25, infer_hidden_ends: false}")
+          .stage("segmentation"));
+  EXPECT_FALSE(p.infer_hidden_ends);
+  EXPECT_TRUE(SegmentationParams{}.infer_hidden_ends);
   EXPECT_DOUBLE_EQ(p.harness_diameter_max_m, 0.08);
   EXPECT_DOUBLE_EQ(p.deflection_threshold_m, 0.2);
   EXPECT_EQ(p.noise_min_points, 25);
@@ -533,6 +576,7 @@ TEST(SegmentationParams, BadKeysAndValuesNameTheirLine) {
   expectError("{bridge_radius_m: -1}", ">= 0");
   expectError("{harness_diameter_min_m: 0.2}", "harness_diameter_min_m <= harness_diameter_max_m");
   expectError("{noise_min_points: -3}", ">= 0");
+  expectError("{infer_hidden_ends: maybe}", "infer_hidden_ends");
 }
 
 }  // namespace

@@ -128,6 +128,11 @@ std::string segmentsJson(const CellConfig& cell, const std::vector<RobotModel>& 
       j["clamps"] = cl;
       j["links"] = links;
       j["unknown_ends"] = s.unknown_ends;
+      if (!s.inferred_clamps.empty()) {
+        Json inferred = Json::array();
+        for (int k : s.inferred_clamps) inferred.push_back(clamps[std::size_t(k)].name);
+        j["inferred_clamps"] = inferred;
+      }
     }
     j["deflection_m"] = s.deflection_m;
     j["bounds"] = Json{{"min", vec3Json(s.bounds.min())}, {"max", vec3Json(s.bounds.max())}};

@@ -164,6 +164,7 @@ TwinExportResult exportTwin(const TwinExportInputs& in, const fs::path& dir) {
     std::pair<int, int> frame{s.robot, s.link};
     if (s.kind == HarnessSegment::Kind::kDynamic) {
       std::set<std::pair<int, int>> seen;
+      for (int c : s.inferred_clamps) h.inferred_clamps.push_back(clamps[std::size_t(c)].name);
       for (int c : s.clamps) {
         const HarnessClamp& hc = clamps[std::size_t(c)];
         h.clamps.push_back(hc.name);

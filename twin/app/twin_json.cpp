@@ -4,6 +4,7 @@
 // promise), poses unrounded.
 #include "twin/app/internal/twin_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -91,6 +92,7 @@ Json harnessJson(const TwinHarness& h) {
   j["robot"] = h.robot;
   j["parent_links"] = h.parent_links;
   j["clamps"] = h.clamps;
+  if (!h.inferred_clamps.empty()) j["inferred_clamps"] = h.inferred_clamps;
   j["frame"] = Json{{"robot", h.frame.robot}, {"link", h.frame.link}, {"T_world_link", matrixJson(h.frame.T_world_link)}};
   j["length_m"] = q7(h.length_m);
   Json branches = Json::array();
@@ -218,6 +220,12 @@ TwinHarness readHarness(const JsonAt& h, const std::set<std::string>& robots) {
   if (!robots.count(out.robot)) h["robot"].fail("one of the twin's robots");
   out.parent_links = h["parent_links"].stringArray();
   out.clamps = h["clamps"].stringArray();
+  if (auto inferred = h.find("inferred_clamps")) {
+    out.inferred_clamps = inferred->stringArray();
+    for (const std::string& c : out.inferred_clamps) {
+      if (std::find(out.clamps.begin(), out.clamps.end(), c) == out.clamps.end()) inferred->fail("names among the harness's clamps");
+    }
+  }
   const JsonAt frame = h["frame"];
   frame.requireObject();
   out.frame.robot = frame["robot"].string();

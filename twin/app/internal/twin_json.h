@@ -87,6 +87,9 @@ struct TwinHarness {
   std::string robot;
   std::vector<std::string> parent_links;
   std::vector<std::string> clamps;
+  // Of `clamps`, those the scan did not show holding it (its end there hidden; segmentation
+  // inferred it). Written only when not empty.
+  std::vector<std::string> inferred_clamps;
   TwinHarnessFrame frame;
   double length_m = 0.0;
   // Empty when not reconstructed, and for a static piece described by its convex hull
