@@ -425,11 +425,13 @@ void classifySegments(const PointCloud& cloud, const std::vector<std::int32_t>& 
   }
   // A static piece still smaller than a noise component after the merges (a few points a rope's
   // track or a joint plane cut off, stray points beside a link) is noise, not a segment: the twin
-  // would carry it as a harness it cannot reconstruct.
+  // would carry it as a harness it cannot reconstruct. So is a dynamic one that no clamp bounds
+  // (the few points of a leftover that hang off the link beside a tracked harness).
   pieces.erase(std::remove_if(pieces.begin(), pieces.end(),
                               [&](const Piece& piece) {
-                                if (piece.segment.kind != HarnessSegment::Kind::kStatic ||
-                                    std::int64_t(piece.points.size()) >= th.noise_min_points) {
+                                const bool unbounded = piece.segment.kind == HarnessSegment::Kind::kStatic ||
+                                                       piece.segment.clamps.empty();
+                                if (!unbounded || std::int64_t(piece.points.size()) >= th.noise_min_points) {
                                   return false;
                                 }
                                 for (std::size_t i : piece.points) {

@@ -460,6 +460,13 @@ TEST(HarnessSegmentation, DemoAtTrueStateKeepsEveryDynamicHarnessOnItsClamps) {
   EXPECT_GE(st.f1, 0.95);
   EXPECT_GE(dy.f1, 0.98);
   expectHarnessesOnTheirClampsAndLinks(c, r, false);
+  // No segment of a few points that nothing bounds (a leftover's points hanging off the link
+  // beside a tracked harness): the twin would carry it as a harness it cannot reconstruct.
+  for (const HarnessSegment& s : r.segments) {
+    if (s.kind == HarnessSegment::Kind::kStatic || s.clamps.empty()) {
+      EXPECT_GE(std::int64_t(s.points), r.diagnostics.noise_min_points) << "segment " << s.id;
+    }
+  }
   std::size_t checked = 0;
   for (std::size_t h = 0; h < c.harnesses.size(); ++h) {
     if (c.harnesses[h].kind != "static") continue;
