@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 
+#include "reconstruction/accuracy_metrics.h"
 #include "reconstruction/clamp_rope_tracking.h"
 #include "reconstruction/internal/segmentation_classes.h"
 #include "reconstruction/neighbour_search.h"
@@ -50,12 +51,7 @@ std::vector<std::vector<std::uint32_t>> unclaimedPieces(const std::vector<Eigen:
 double distanceToPolyline(const std::vector<Eigen::Vector3d>& line, const Eigen::Vector3d& x) {
   if (line.size() == 1) return (x - line.front()).norm();
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j + 1 < line.size(); ++j) {
-    const Eigen::Vector3d ab = line[j + 1] - line[j];
-    const double len2 = ab.squaredNorm();
-    const double u = len2 > 0 ? std::clamp((x - line[j]).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (line[j] + u * ab - x).norm());
-  }
+  for (std::size_t j = 0; j + 1 < line.size(); ++j) best = std::min(best, pointSegmentDistance(x, line[j], line[j + 1]));
   return best;
 }
 
