@@ -1,7 +1,6 @@
 // Segmentation, Sec. 4.3: the harnesses that leave the clamps, tracked out of them
 // (clamp_rope_tracking.h), and what is left of their components.
 #include <algorithm>
-#include <limits>
 #include <map>
 
 #include "reconstruction/accuracy_metrics.h"
@@ -47,14 +46,6 @@ std::vector<std::vector<std::uint32_t>> unclaimedPieces(const std::vector<Eigen:
   return pieces;
 }
 
-// Distance from x to a polyline (a single centre: to that point).
-double distanceToPolyline(const std::vector<Eigen::Vector3d>& line, const Eigen::Vector3d& x) {
-  if (line.size() == 1) return (x - line.front()).norm();
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j + 1 < line.size(); ++j) best = std::min(best, pointSegmentDistance(x, line[j], line[j + 1]));
-  return best;
-}
-
 // True when at least half of `piece` lies on the tube of one of `rope`'s tracks: within its radius
 // plus the claim band of its axis. The silhouette of a tracked harness (points its slabs did not
 // claim) lies on its tube; the side of another harness it rests on, seen past it, lies a radius
@@ -62,17 +53,17 @@ double distanceToPolyline(const std::vector<Eigen::Vector3d>& line, const Eigen:
 bool onRopeTube(const std::vector<std::uint32_t>& piece, const std::vector<Eigen::Vector3f>& pos,
                 const std::vector<RopeTrack>& tracks, const std::vector<std::int32_t>& rope_of_track, std::int32_t rope,
                 const RopeTrackParams& tp) {
-  std::size_t on = 0;
-  for (std::uint32_t k : piece) {
-    const Eigen::Vector3d x = pos[k].cast<double>();
-    for (std::size_t t = 0; t < tracks.size(); ++t) {
-      if (rope_of_track[t] != rope || tracks[t].centerline.empty()) continue;
-      if (distanceToPolyline(tracks[t].centerline, x) <= tracks[t].radius_m + claimBand(tp, tracks[t].radius_m)) {
-        ++on;
-        break;
-      }
-    }
+  std::vector<Eigen::Vector3d> samples;
+  samples.reserve(piece.size());
+  for (std::uint32_t k : piece) samples.push_back(pos[k].cast<double>());
+  std::vector<bool> on_tube(piece.size(), false);
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    if (rope_of_track[t] != rope || tracks[t].centerline.empty()) continue;
+    const double reach = tracks[t].radius_m + claimBand(tp, tracks[t].radius_m);
+    const std::vector<double> d = pointToPolylineDistances(samples, {tracks[t].centerline});
+    for (std::size_t k = 0; k < d.size(); ++k) on_tube[k] = on_tube[k] || d[k] <= reach;
   }
+  const std::size_t on = std::size_t(std::count(on_tube.begin(), on_tube.end(), true));
   return 2 * on >= piece.size();
 }
 
