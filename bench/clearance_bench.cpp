@@ -86,6 +86,9 @@ int main(int argc, char** argv) {
   twin::SceneDescription desc;
   desc.robots.push_back({"r1", robot, Eigen::Isometry3d::Identity(), ""});
   twin::CollisionScene scene(desc, &field);
+  t = Clock::now();
+  scene.prepareEnvironmentQueries();  // the links' interior grids, once per cell like the field
+  const double build_grids = since(t);
   // FCL octree at the same resolution.
   t = Clock::now();
   auto octo = std::make_shared<octomap::OcTree>(fp.voxel_m);
@@ -93,8 +96,9 @@ int main(int argc, char** argv) {
   octo->updateInnerOccupancy();
   auto fcl_tree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(octo));
   const double build_fcl = since(t);
-  std::printf("build: distance field + k-d tree %.2f s (voxel %.4f m, grid %d x %d x %d), octomap + fcl::OcTree %.2f s\n",
-              build_ours, field.voxel(), field.stats().dims.x(), field.stats().dims.y(), field.stats().dims.z(), build_fcl);
+  std::printf("build: distance field + k-d tree %.2f s (voxel %.4f m, grid %d x %d x %d) and the links' interior grids %.2f s, "
+              "octomap + fcl::OcTree %.2f s\n",
+              build_ours, field.voxel(), field.stats().dims.x(), field.stats().dims.y(), field.stats().dims.z(), build_grids, build_fcl);
 
   // Queries: every link with geometry at random joint states.
   const int link = robot.linkIndex("link_3");
@@ -234,6 +238,9 @@ int main(int argc, char** argv) {
     const double v = ropeSpeed(js.t0_s, js.t1_s);
     motion.spans.push_back({js.t0_s, js.t1_s, {js.speed}, {v, v}, {js.velocity}});
   }
+  t = Clock::now();
+  check_scene.prepareEnvironmentQueries();  // as twin check does, before the sampling
+  const double grids_wall = since(t);
   twin::ClearanceSamplingParams sp;
   t = Clock::now();
   const twin::ClearanceTimeline timeline = twin::sampleClearance(check_scene, state_at, 0, timed.duration(), motion, sp);
@@ -246,9 +253,9 @@ int main(int argc, char** argv) {
   const double wall = since(t);
   std::printf("whole check: %.2f s program, %zu adaptive samples (finest step %.2f ms, tolerance %.1f mm), %zu pairs, "
               "%zu measurements, %zu events: %.2f s wall (sampling %.2f s of which distance queries %.2f s and posing %.2f s; events %.2f s) = %.1fx real time "
-              "(goal >= 20x)\n",
+              "(goal >= 20x); before it, once per cell like the field, the links' interior grids %.2f s\n",
               timed.duration(), timeline.times_s.size(), timeline.step_s * 1e3, sp.tolerance_m * 1e3, check_scene.pairs().size(),
               timeline.measurements, events.size(), wall, sampling_wall, timeline.measure_seconds, timeline.state_seconds, wall - sampling_wall,
-              timed.duration() / wall);
+              timed.duration() / wall, grids_wall);
   return 0;
 }

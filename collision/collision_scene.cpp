@@ -6,6 +6,8 @@
 #include <set>
 #include <stdexcept>
 
+#include <tbb/parallel_for.h>
+
 #include "collision/internal/collision_scene_impl.h"
 #include "collision/internal/surface_samples.h"
 #include "twin/core/kinematics.h"
@@ -197,6 +199,16 @@ int CollisionScene::findObject(const std::string& name) const {
     if (impl_->objects[i].name == name) return int(i);
   }
   return -1;
+}
+
+void CollisionScene::prepareEnvironmentQueries() const {
+  const Impl& m = *impl_;
+  if (!m.env || m.env->empty()) return;
+  std::vector<int> rigid;
+  for (const ObjectPair& p : m.pairs) {
+    if (p.b == kEnvironmentObject && m.objects[std::size_t(p.a)].rope < 0) rigid.push_back(p.a);
+  }
+  tbb::parallel_for(std::size_t(0), rigid.size(), [&](std::size_t k) { m.geometry[std::size_t(rigid[k])].interiorGrid(); });
 }
 
 void CollisionScene::setState(const SceneState& state) {

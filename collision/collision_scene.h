@@ -157,6 +157,11 @@ class CollisionScene {
   int findObject(const std::string& name) const;  // -1 if absent
   const EnvironmentDistanceField* environment() const;
 
+  // Builds, in parallel, what the environment clearance of each rigid object needs on first
+  // contact (its interior grid: which scan points are inside it, environment_penetration.cpp), so
+  // that the sampling does not wait for it; otherwise built when first asked. Shared by copies.
+  void prepareEnvironmentQueries() const;
+
   // Poses every object. Throws std::invalid_argument on a state of the wrong shape.
   void setState(const SceneState& state);
   const SceneState& state() const;

@@ -4,13 +4,16 @@
 // plus the capsule radius on a rope) such that every point of the object lies within o_i of some
 // x_i. So a scan point p has clearance(p) >= min_i |p - x_i| - o_i, and every p with clearance(p)
 // <= B lies within B + o_i of some sample. The query:
+// 0. a closed mesh whose bounding sphere reaches the scan: the scan point deepest inside it
+//    (environment_penetration.cpp) gives minus its depth, exactly; with none inside, on:
 // 1. the distance field rules out what it can (bounding sphere, then sample clusters, then
 //    samples): what it puts farther than exact_below is answered with its lower bound;
 // 2. the k-d tree finds each remaining sample's nearest point n_i, which bounds the clearance from
 //    above (U = min n_i - r_i) and, within o_i, from below;
 // 3. points within B + o_i of the samples are measured exactly against the object, nearest bound
 //    first, B the best so far (exact: no point nearer than the answer is missed);
-// 4. in contact, the deepest point inside a closed mesh gives minus its depth.
+// 4. a mesh that is not closed (no interior grid), in contact: minus the depth of the deepest
+//    candidate inside (the points within about two sample gaps of its surface).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -130,6 +133,17 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     on_object = T * hit.point;
     return hit.distance;
   };
+  // A closed mesh with scan points inside it: the deepest point gives the clearance (minus its
+  // depth), exactly and before anything else. Points are inside only if some lies within the
+  // bounding sphere; a mesh without a valid interior grid (not closed) falls back to the points
+  // near its surface (deepestInside below).
+  const bool near_scan = !rope && field.approximate(centre) - err <= bound_r;
+  const InteriorGrid* interior = near_scan ? geometry[std::size_t(object)].interiorGrid() : nullptr;
+  if (interior) {
+    PairClearance deep;
+    if (deepestPointInside(object, *interior, deep)) return deep;
+  }
+  const bool inside_settled = rope || !near_scan || interior;  // no scan point is inside, or it was answered
   double upper = kInf;
   // Per sample: the exact distance to its nearest point (kInf when farther than needed), which
   // bounds the object's clearance within the sample's offset: n_i - o_i <= clearance <= n_i - r_i.
@@ -280,7 +294,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   };
   PairClearance best;
   // U <= gap: the exact clearance is too, so the depth decides when a point is inside.
-  const bool depth_first = !rope && upper <= gap;
+  const bool depth_first = !inside_settled && upper <= gap;
   if (depth_first && deepestInside(best)) return best;
   best.clearance = upper;
   bool found = false;
@@ -328,7 +342,7 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     }
   }
   if (!found) return notMeasured(upper, upper);  // cannot happen: U came from a point
-  if (!rope && !depth_first && best.clearance <= gap) deepestInside(best);
+  if (!inside_settled && !depth_first && best.clearance <= gap) deepestInside(best);
   best.lower_bound = best.clearance;
   return best;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "collision/collision_scene.h"
+#include "collision/internal/interior_grid.h"
 #include "collision/internal/surface_samples.h"
 #include "collision/mesh_point_distance.h"
 
@@ -28,6 +29,9 @@ struct RigidGeometry {
   std::vector<SampleCluster> clusters;   // of `samples` (surface_samples.h)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = 0.0;  // about centre
+  // Inside and outside on a voxel grid, built when first asked (shared by the scene's copies).
+  std::shared_ptr<LazyInteriorGrid> interior = std::make_shared<LazyInteriorGrid>();
+  const InteriorGrid* interiorGrid() const { return interior->get(mesh, points); }
 };
 
 // A pair farther than asked to measure: an estimate and a guaranteed lower bound.
@@ -62,6 +66,9 @@ struct CollisionScene::Impl {
   PairClearance ropeMesh(int rope_obj, int mesh_obj, double exact_below) const;
   PairClearance ropeRope(int a, int b) const;
   PairClearance againstEnvironment(int object, DistanceMethod method, double exact_below) const;
+  // The scan point deepest inside a rigid object's closed mesh (environment_penetration.cpp):
+  // clearance minus its depth, witnesses on the mesh and at the point; false when none is inside.
+  bool deepestPointInside(int object, const InteriorGrid& grid, PairClearance& out) const;
   // Sphere bounding a rigid object in the world.
   std::pair<Eigen::Vector3d, double> sphere(int o) const {
     return {T_world[std::size_t(o)] * geometry[std::size_t(o)].centre, geometry[std::size_t(o)].radius};

@@ -4,7 +4,7 @@
 // measures every scan point's exact distance to the posed link mesh (MeshPointDistance of the
 // posed mesh: no distance field, no k-d tree, no surface samples) and asks which points are inside.
 // Both methods must give that distance wherever it is below exact_below and no point is inside,
-// never a lower bound above it, and in contact a depth no deeper than the deepest point inside.
+// never a lower bound above it, and in contact minus the depth of the deepest point inside.
 // Then the mesh pairs' estimates (the timeline's refreshes) against the exact distance.
 #include "twin/core/program.h"  // first: <signal.h> from gtest defines a si_value macro
 
@@ -26,7 +26,6 @@ namespace {
 struct Truth {
   double distance = INFINITY;  // smallest unsigned distance of a scan point to the surface
   double deepest = 0.0;        // largest depth of a point inside (0: none)
-  double shallowest = INFINITY;  // smallest depth of a point inside
 };
 
 Truth bruteForce(const Mesh& posed, const std::vector<Eigen::Vector3f>& points) {
@@ -39,10 +38,30 @@ Truth bruteForce(const Mesh& posed, const std::vector<Eigen::Vector3f>& points) 
     t.distance = std::min(t.distance, hit.distance);
     if (box.contains(p) && hit.distance > 0.0 && mesh.inside(p)) {
       t.deepest = std::max(t.deepest, hit.distance);
-      t.shallowest = std::min(t.shallowest, hit.distance);
     }
   }
   return t;
+}
+
+// The swing arm (collision_test_scenes.h) with its base standing on the scan by design.
+SceneDescription swingScene(const RobotModel& arm) {
+  SceneDescription desc;
+  desc.robots.push_back({"swing", arm, Eigen::Isometry3d::Identity(), ""});
+  desc.environment_allowed.push_back("base");
+  return desc;
+}
+
+DistanceFieldParams swingFieldParams() {
+  DistanceFieldParams fp;
+  fp.voxel_m = 0.015;
+  return fp;
+}
+
+int armEnvironmentPair(const CollisionScene& scene) {
+  for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
+    if (scene.pairs()[p].b == kEnvironmentObject && scene.ref(scene.pairs()[p].a).name == "arm") return int(p);
+  }
+  return -1;
 }
 
 TEST(EnvironmentClearance, FastAndExactAgreeWithBruteForceBelowTheThresholdAndBoundItAbove) {
@@ -75,9 +94,12 @@ TEST(EnvironmentClearance, FastAndExactAgreeWithBruteForceBelowTheThresholdAndBo
           const PairClearance c = scene.clearance(int(p), method, exact_below);
           ASSERT_LE(c.lower_bound, c.clearance + 1e-12) << what;
           if (truth.deepest > 0.0) {
-            // In contact: minus a depth of a point inside, never deeper than the deepest one.
-            ASSERT_GE(c.clearance, -truth.deepest - 1e-9) << what;
-            if (truth.shallowest < 0.004) ASSERT_LE(c.clearance, 0.0) << what;
+            // In contact: minus the depth of the deepest point inside, its witnesses that point
+            // and its nearest point on the surface.
+            ASSERT_TRUE(c.exact) << what;
+            ASSERT_NEAR(c.clearance, -truth.deepest, 1e-9) << what;
+            ASSERT_NEAR((c.witness_a - c.witness_b).norm(), truth.deepest, 1e-9) << what;
+            ASSERT_LT(MeshPointDistance(scene.posedMesh(pair.a)).closest(c.witness_a).distance, 1e-9) << what;
             contact_cases += method == DistanceMethod::kFast;
           } else if (truth.distance < exact_below) {
             ASSERT_TRUE(c.exact) << what;
@@ -111,17 +133,9 @@ TEST(EnvironmentClearance, NearestOfLoosePointsRoundABoxIsExact) {
       const Eigen::Vector3d p(1.0 + u(rng), u(rng), u(rng));
       if ((p - Eigen::Vector3d(1.0, 0, 0)).cwiseAbs().maxCoeff() > 0.11) points.push_back(p.cast<float>());
     }
-    DistanceFieldParams fp;
-    fp.voxel_m = 0.015;
-    const EnvironmentDistanceField field(points, fp);
-    SceneDescription desc;
-    desc.robots.push_back({"swing", arm, Eigen::Isometry3d::Identity(), ""});
-    desc.environment_allowed.push_back("base");
-    CollisionScene scene(desc, &field);
-    int pair = -1;
-    for (std::size_t p = 0; p < scene.pairs().size(); ++p) {
-      if (scene.pairs()[p].b == kEnvironmentObject && scene.ref(scene.pairs()[p].a).name == "arm") pair = int(p);
-    }
+    const EnvironmentDistanceField field(points, swingFieldParams());
+    CollisionScene scene(swingScene(arm), &field);
+    const int pair = armEnvironmentPair(scene);
     ASSERT_GE(pair, 0);
     Eigen::VectorXd q(1);
     q[0] = 0.002 * (trial % 5);  // the box turns (and shifts) under the points
@@ -130,7 +144,7 @@ TEST(EnvironmentClearance, NearestOfLoosePointsRoundABoxIsExact) {
     for (const DistanceMethod method : {DistanceMethod::kFast, DistanceMethod::kExact}) {
       const PairClearance c = scene.clearance(pair, method, 0.1);
       if (truth.deepest > 0.0) {
-        EXPECT_GE(c.clearance, -truth.deepest - 1e-9) << "trial " << trial;
+        EXPECT_NEAR(c.clearance, -truth.deepest, 1e-9) << "trial " << trial;
         continue;
       }
       ASSERT_LT(truth.distance, 0.1);
@@ -140,6 +154,34 @@ TEST(EnvironmentClearance, NearestOfLoosePointsRoundABoxIsExact) {
     }
   }
   EXPECT_GT(exact_cases, 10);
+}
+
+// Scan points swallowed whole by a link, none near its surface (a cable caught inside a link's
+// convex collision hull): no surface sample comes near them, yet the clearance is minus the
+// deepest one's depth.
+TEST(EnvironmentClearance, PointsSwallowedWholeByALinkGiveTheDeepestDepth) {
+  const RobotModel arm = test::swingArm(1.0, 0.3);
+  std::mt19937 rng(23);
+  std::normal_distribution<double> n(0.0, 0.02);
+  std::vector<Eigen::Vector3f> points;
+  for (int k = 0; k < 200; ++k) points.push_back(Eigen::Vector3f(float(1.03 + n(rng)), float(0.02 + n(rng)), float(n(rng))));
+  test::addSheet(points, {-1.0, -1.5, -0.6}, {3.0, 0, 0}, {0, 3.0, 0}, 0.05);
+  const EnvironmentDistanceField field(points, swingFieldParams());
+  CollisionScene scene(swingScene(arm), &field);
+  const int pair = armEnvironmentPair(scene);
+  ASSERT_GE(pair, 0);
+  for (const double q0 : {0.0, 0.05, -0.1}) {
+    Eigen::VectorXd q(1);
+    q[0] = q0;
+    scene.setState({{q}, {}});
+    const Truth truth = bruteForce(scene.posedMesh(scene.pairs()[std::size_t(pair)].a), points);
+    ASSERT_GT(truth.deepest, 0.05) << q0;  // the cluster's core is deep inside
+    for (const DistanceMethod method : {DistanceMethod::kFast, DistanceMethod::kExact}) {
+      const PairClearance c = scene.clearance(pair, method, 0.07);
+      EXPECT_TRUE(c.exact) << q0;
+      EXPECT_NEAR(c.clearance, -truth.deepest, 1e-9) << q0;
+    }
+  }
 }
 
 TEST(EnvironmentClearance, MeshPairEstimatesStayWithinTheirRelativeError) {

@@ -138,6 +138,10 @@ CheckRun runCheck(const CheckOptions& options) {
   run.field = std::make_unique<EnvironmentDistanceField>(in.environment, fp);
   run.field_seconds = seconds(t_field);
   run.scene = std::make_unique<CollisionScene>(std::move(desc), run.field.get());
+  // Per cell, like the field: the links' interior grids (which scan points are inside a link).
+  const auto t_grids = std::chrono::steady_clock::now();
+  run.scene->prepareEnvironmentQueries();
+  run.field_seconds += seconds(t_grids);
 
   SceneMotion motion;
   for (std::size_t r = 0; r < in.robots.size(); ++r) {
