@@ -2,8 +2,8 @@
 // HarnessTwin's ht_r6 robot (scan pose = truth pose) against point-sampled copies of the demo
 // cell's fixture table and part (the program brings the forearm close to the part), with the
 // robot's self pairs. Every event of the exhaustive reference (dense sampling, k-d tree only, no
-// distance field) must be found by the fast path, each near miss's minimum within 1 mm (collision depths are not compared), and the fast path must
-// report nothing the reference does not see within the tolerance.
+// distance field) must be found by the fast path, each one's minimum within 1 mm (collision depths
+// too), and the fast path must report nothing the reference does not see within the tolerance.
 // program.h first: <signal.h> (pulled in by gtest here) defines a si_value macro.
 #include "twin/core/program.h"
 
@@ -109,14 +109,9 @@ TEST(FastVsExhaustive, ScenarioProgramEventsAgree) {
     }
     ASSERT_NE(match, nullptr) << "missed: " << r.a.name << " - " << r.b.name << " at " << r.time_of_min_s;
     EXPECT_EQ(match->kind, r.kind) << r.a.name << " - " << r.b.name;
-    // Near misses: the minimum within 1 mm. Collisions (points through a link surface) are found
-    // by both, but their depth is only known to about one surface-sample gap (candidates reach
-    // that deep), so it is not compared.
-    if (r.kind == InterferenceKind::kNearMiss) {
-      EXPECT_NEAR(match->min_clearance_m, r.min_clearance_m, 1e-3) << r.a.name << " - " << r.b.name;
-    } else {
-      EXPECT_LE(match->min_clearance_m, 0.0);
-    }
+    // The minimum within 1 mm, near misses and collisions alike (a collision's depth is the deepest
+    // scan point's inside the link, exact in both methods).
+    EXPECT_NEAR(match->min_clearance_m, r.min_clearance_m, 1e-3) << r.a.name << " - " << r.b.name;
   }
   for (const InterferenceEvent& f : fast.events) {
     bool seen = false;
