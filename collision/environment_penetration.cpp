@@ -2,7 +2,7 @@
 // closed mesh, the one farthest from the surface, exactly (ties to the lower point index). Every
 // inside point lies in a block of the object's InteriorGrid (internal/interior_grid.h), within the
 // block's depth bound of the surface, and the grid bounds each point's distance to the surface
-// from both sides. Blocks go deepest bound first, until the bound falls below the deepest point
+// from above. Blocks go deepest bound first, until the bound falls below the deepest point
 // found. A block is searched only where the distance field leaves a scan point within its radius
 // (its region's first); a point found counts in the block that holds it (each point once) and
 // outside the exterior voxels, and is measured when its upper bound reaches the deepest so far:
@@ -54,7 +54,7 @@ bool CollisionScene::Impl::deepestPointInside(int object, const InteriorGrid& gr
       const Eigen::Vector3d local = T_inv * field.points()[h].cast<double>();
       const std::int64_t v = grid.voxelInBlock(local, block);
       if (v < 0) continue;
-      const double upper = grid.distanceBounds(v, local).second;
+      const double upper = grid.distanceBound(v, local);
       if (found && upper < deepest) continue;
       // Shallower than the deepest so far: a triangle lies nearer than that.
       if (found && near_triangle >= 0 && within(local, near_triangle, deepest)) continue;

@@ -195,7 +195,7 @@ Eigen::Vector3d InteriorGrid::centreOf(std::int64_t voxel) const {
 std::int64_t InteriorGrid::voxelOf(const Eigen::Vector3d& p) const {
   std::int64_t index = 0, scale = 1;
   for (int a = 0; a < 3; ++a) {
-    const double u = std::floor((p[a] - origin_[a]) / voxel_);
+    const double u = std::floor((p[a] - origin_[a]) * inverse_voxel_);  // as voxelInBlock
     if (!(u >= 0.0 && u < double(dims_[a]))) return -1;
     index += std::int64_t(u) * scale;
     scale *= dims_[a];
@@ -221,10 +221,9 @@ std::int32_t InteriorGrid::blockOf(std::int64_t voxel) const {
   return std::int32_t(((z / bv) * block_dims_.y() + (y / bv)) * block_dims_.x() + (x / bv));
 }
 
-std::pair<double, double> InteriorGrid::distanceBounds(std::int64_t voxel, const Eigen::Vector3d& p) const {
+double InteriorGrid::distanceBound(std::int64_t voxel, const Eigen::Vector3d& p) const {
   const double r = 0.5 * std::sqrt(3.0) * voxel_;
-  const double e = double(edt_[std::size_t(voxel)]), off = (p - centreOf(voxel)).norm();
-  return {e / (1.0 + 1e-6) - r - off - 1e-9, e + r + off + 1e-9};
+  return double(edt_[std::size_t(voxel)]) + r + (p - centreOf(voxel)).norm() + 1e-9;
 }
 
 const InteriorGrid* LazyInteriorGrid::get(const Mesh& mesh, const MeshPointDistance& distance) {

@@ -19,7 +19,6 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <utility>
 #include <vector>
 
 #include "collision/mesh_point_distance.h"
@@ -67,9 +66,10 @@ class InteriorGrid {
   std::int64_t voxelInBlock(const Eigen::Vector3d& p, const Block& block) const;
   bool exterior(std::int64_t voxel) const { return state_[std::size_t(voxel)] == kExterior; }
   bool interior(std::int64_t voxel) const { return state_[std::size_t(voxel)] == kInterior; }
-  // Bounds on the distance from p (in `voxel`) to the mesh's surface: at most edt + r + |p - c|,
-  // at least edt - r - |p - c| (every surface point lies in a surface voxel, within r of its centre).
-  std::pair<double, double> distanceBounds(std::int64_t voxel, const Eigen::Vector3d& p) const;
+  // An upper bound on the distance from p (in `voxel`) to the mesh's surface: edt + r + |p - c|.
+  // It is within 2 r + 2 |p - c| of the truth (every surface point lies in a surface voxel,
+  // within r of its centre, so the distance is at least edt - r - |p - c|).
+  double distanceBound(std::int64_t voxel, const Eigen::Vector3d& p) const;
 
  private:
   enum : std::uint8_t { kExterior = 0, kSurface = 1, kInterior = 2 };

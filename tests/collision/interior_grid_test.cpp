@@ -1,5 +1,5 @@
 // The interior grid of a closed mesh (collision/internal/interior_grid.h) against independent
-// answers: analytic distances to a box's faces and a sphere, MeshPointDistance::inside at random
+// answers: analytic distances to a box's faces, exact ones to a sphere's, MeshPointDistance::inside at random
 // points, and meshes that are not closed (a face missing, a hollow part with a sealed cavity),
 // which must not give a valid grid.
 #include "collision/internal/interior_grid.h"
@@ -42,9 +42,9 @@ TEST(InteriorGrid, BoxBoundsBracketTheDistanceAndEveryInsidePointIsInABlock) {
     if (grid.interior(v)) {
       ASSERT_TRUE(in) << p.transpose();
     }
-    const auto [lower, upper] = grid.distanceBounds(v, p);
-    ASSERT_LE(lower, d + 1e-12) << p.transpose();
+    const double upper = grid.distanceBound(v, p);
     ASSERT_GE(upper, d - 1e-12) << p.transpose();
+    ASSERT_LE(upper, d + 2.0 * std::sqrt(3.0) * grid.voxel() + 1e-9) << p.transpose();
     inside += in;
     // The point's block is listed, its depth bound holds, and the block's ball holds the point.
     const std::int32_t b = grid.blockOf(v);
@@ -68,7 +68,7 @@ TEST(InteriorGrid, BoxBoundsBracketTheDistanceAndEveryInsidePointIsInABlock) {
   for (std::size_t k = 1; k < grid.blocks().size(); ++k) ASSERT_GE(grid.blocks()[k - 1].depth_bound, grid.blocks()[k].depth_bound);
 }
 
-TEST(InteriorGrid, SphereBoundsAreWithinAFewVoxelsOfTheTruth) {
+TEST(InteriorGrid, SphereBoundIsWithinTwoVoxelDiagonalsOfTheTruth) {
   const double radius = 0.2;
   const Mesh sphere = makeSphere(radius, 48, 24);
   const MeshPointDistance distance(sphere);
@@ -84,12 +84,11 @@ TEST(InteriorGrid, SphereBoundsAreWithinAFewVoxelsOfTheTruth) {
     ASSERT_GE(v, 0);
     ASSERT_FALSE(grid.exterior(v));
     const double d = distance.closest(p).distance;
-    const auto [lower, upper] = grid.distanceBounds(v, p);
-    ASSERT_LE(lower, d + 1e-12);
+    const double upper = grid.distanceBound(v, p);
     ASSERT_GE(upper, d - 1e-12);
-    worst_gap = std::max(worst_gap, upper - lower);
+    worst_gap = std::max(worst_gap, upper - d);
   }
-  // Both bounds move with the voxel: 2 r + 2 |p - centre| <= 2 sqrt(3) voxel.
+  // The bound is off by at most 2 r + 2 |p - centre| <= 2 sqrt(3) voxel.
   EXPECT_LE(worst_gap, 2.0 * std::sqrt(3.0) * grid.voxel() + 1e-9);
 }
 
