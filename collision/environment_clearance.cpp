@@ -137,7 +137,9 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   // depth), exactly and before anything else. Points are inside only if some lies within the
   // bounding sphere; a mesh without a valid interior grid (not closed) falls back to the points
   // near its surface (deepestInside below).
-  const bool near_scan = !rope && field.approximate(centre) - err <= bound_r;
+  // The field's lower bound on the gap between the bounding sphere and the scan.
+  const double lb_sphere = field.approximate(centre) - err - bound_r;
+  const bool near_scan = !rope && lb_sphere <= 0.0;
   const InteriorGrid* interior = near_scan ? geometry[std::size_t(object)].interiorGrid() : nullptr;
   if (interior) {
     PairClearance deep;
@@ -149,7 +151,6 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
   // bounds the object's clearance within the sample's offset: n_i - o_i <= clearance <= n_i - r_i.
   std::vector<double> nearest_d;
   if (method == DistanceMethod::kFast) {
-    const double lb_sphere = field.approximate(centre) - err - bound_r;
     if (lb_sphere > exact_below) return notMeasured(lb_sphere, lb_sphere);
     std::vector<double> field_value;
     double estimate = kInf, lower = kInf;
@@ -230,8 +231,8 @@ PairClearance CollisionScene::Impl::againstEnvironment(int object, DistanceMetho
     if (!rope) addMeshSamples(0, std::uint32_t(geometry[std::size_t(object)].samples.size()));
     const EnvironmentPoint n = field.nearest(centre);
     if (!n.found) return notMeasured(kInf, kInf);
-    const double lb_sphere = n.distance - bound_r;
-    if (lb_sphere > exact_below) return notMeasured(lb_sphere, lb_sphere);
+    const double lb_nearest = n.distance - bound_r;
+    if (lb_nearest > exact_below) return notMeasured(lb_nearest, lb_nearest);
     Eigen::Vector3d unused;
     upper = exactAt(n.point, kInf, unused);
   }

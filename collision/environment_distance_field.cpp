@@ -90,6 +90,35 @@ void squaredDistanceTransform1d(const float* f, float* d, int n, int* v, float* 
   }
 }
 
+void squaredDistanceTransform3d(std::vector<float>& f, const Eigen::Vector3i& dims) {
+  auto at = [&](const Eigen::Vector3i& c) {
+    return (std::size_t(c.z()) * std::size_t(dims.y()) + std::size_t(c.y())) * std::size_t(dims.x()) + std::size_t(c.x());
+  };
+  const auto len = static_cast<std::size_t>(dims.maxCoeff());
+  std::vector<float> line(len), out(len), z(len + 1);
+  std::vector<int> v(len);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int n = dims[axis];
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int i2 = 0; i2 < dims[a2]; ++i2) {
+      for (int i1 = 0; i1 < dims[a1]; ++i1) {
+        Eigen::Vector3i c;
+        c[a1] = i1;
+        c[a2] = i2;
+        for (int i = 0; i < n; ++i) {
+          c[axis] = i;
+          line[std::size_t(i)] = f[at(c)];
+        }
+        squaredDistanceTransform1d(line.data(), out.data(), n, v.data(), z.data());
+        for (int i = 0; i < n; ++i) {
+          c[axis] = i;
+          f[at(c)] = out[std::size_t(i)];
+        }
+      }
+    }
+  }
+}
+
 struct EnvironmentDistanceField::Impl {
   std::vector<Eigen::Vector3f> points;
   CloudAdaptor adaptor{&points};
@@ -146,31 +175,7 @@ EnvironmentDistanceField::EnvironmentDistanceField(std::vector<Eigen::Vector3f> 
     cell = 0.0f;
     ++m.stats.grid_points;
   }
-  // Separable transform: x, then y, then z (squared voxel units).
-  const int longest = m.dims.maxCoeff();
-  const auto len = static_cast<std::size_t>(longest);
-  std::vector<float> line(len), out(len), z(len + 1);
-  std::vector<int> v(len);
-  for (int axis = 0; axis < 3; ++axis) {
-    const int n = m.dims[axis];
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int i2 = 0; i2 < m.dims[a2]; ++i2) {
-      for (int i1 = 0; i1 < m.dims[a1]; ++i1) {
-        Eigen::Vector3i c;
-        c[a1] = i1;
-        c[a2] = i2;
-        for (int i = 0; i < n; ++i) {
-          c[axis] = i;
-          line[std::size_t(i)] = f[m.at(c.x(), c.y(), c.z())];
-        }
-        squaredDistanceTransform1d(line.data(), out.data(), n, v.data(), z.data());
-        for (int i = 0; i < n; ++i) {
-          c[axis] = i;
-          f[m.at(c.x(), c.y(), c.z())] = out[std::size_t(i)];
-        }
-      }
-    }
-  }
+  squaredDistanceTransform3d(f, m.dims);  // squared voxel units
   for (float& x : f) x = std::isfinite(x) ? float(std::sqrt(double(x)) * voxel) : kInf;
   m.distance = std::move(f);
   m.stats.dims = m.dims;

@@ -89,4 +89,9 @@ class EnvironmentDistanceField {
 // size n and n + 1.
 void squaredDistanceTransform1d(const float* f, float* d, int n, int* v, float* z);
 
+// The separable 3-D transform: f (x fastest, dims.x() * dims.y() * dims.z() values; 0 at the
+// sites, infinity elsewhere) becomes each voxel's squared distance to the nearest site in voxel
+// units, one axis after the other (DT(f) along x, then y, then z).
+void squaredDistanceTransform3d(std::vector<float>& f, const Eigen::Vector3i& dims);
+
 }  // namespace twin

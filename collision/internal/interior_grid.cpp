@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "collision/environment_distance_field.h"  // squaredDistanceTransform1d
+#include "collision/environment_distance_field.h"  // squaredDistanceTransform3d
 #include "twin/core/closest_point.h"
 
 namespace twin {
@@ -80,8 +80,8 @@ InteriorGrid::InteriorGrid(const Mesh& mesh, const MeshPointDistance& distance, 
     }
   }
   for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::int64_t v = queue[head];
-    const int x = int(v % dims_.x()), y = int((v / dims_.x()) % dims_.y()), z = int(v / (std::int64_t(dims_.x()) * dims_.y()));
+    const Eigen::Vector3i c = coordsOf(queue[head]);
+    const int x = c.x(), y = c.y(), z = c.z();
     if (x > 0) seed(x - 1, y, z);
     if (x + 1 < dims_.x()) seed(x + 1, y, z);
     if (y > 0) seed(x, y - 1, z);
@@ -94,8 +94,8 @@ InteriorGrid::InteriorGrid(const Mesh& mesh, const MeshPointDistance& distance, 
   std::vector<std::int64_t> next_to_surface;
   for (std::size_t v = 0; v < count; ++v) {
     if (state_[v] == kSurface) continue;
-    const int x = int(v % std::size_t(dims_.x())), y = int((v / std::size_t(dims_.x())) % std::size_t(dims_.y())),
-              z = int(v / (std::size_t(dims_.x()) * std::size_t(dims_.y())));
+    const Eigen::Vector3i c = coordsOf(std::int64_t(v));
+    const int x = c.x(), y = c.y(), z = c.z();
     const bool near = (x > 0 && state_[at(x - 1, y, z)] == kSurface) || (x + 1 < dims_.x() && state_[at(x + 1, y, z)] == kSurface) ||
                       (y > 0 && state_[at(x, y - 1, z)] == kSurface) || (y + 1 < dims_.y() && state_[at(x, y + 1, z)] == kSurface) ||
                       (z > 0 && state_[at(x, y, z - 1)] == kSurface) || (z + 1 < dims_.z() && state_[at(x, y, z + 1)] == kSurface);
@@ -107,34 +107,12 @@ InteriorGrid::InteriorGrid(const Mesh& mesh, const MeshPointDistance& distance, 
     const std::int64_t v = next_to_surface[k];
     if (distance.inside(centreOf(v)) != (state_[std::size_t(v)] == kInterior)) return;
   }
-  // Distance transform from the surface voxels (squared voxel units, one axis at a time).
+  // Distance transform from the surface voxels (squared voxel units).
   std::vector<float> f(count, kInfF);
   for (std::size_t v = 0; v < count; ++v) {
     if (state_[v] == kSurface) f[v] = 0.0f;
   }
-  const int longest = dims_.maxCoeff();
-  const auto len = static_cast<std::size_t>(longest);
-  std::vector<float> line(len), out(len), zs(len + 1);
-  std::vector<int> vs(len);
-  for (int axis = 0; axis < 3; ++axis) {
-    const int n = dims_[axis], a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int i2 = 0; i2 < dims_[a2]; ++i2) {
-      for (int i1 = 0; i1 < dims_[a1]; ++i1) {
-        Eigen::Vector3i c;
-        c[a1] = i1;
-        c[a2] = i2;
-        for (int i = 0; i < n; ++i) {
-          c[axis] = i;
-          line[std::size_t(i)] = f[at(c.x(), c.y(), c.z())];
-        }
-        squaredDistanceTransform1d(line.data(), out.data(), n, vs.data(), zs.data());
-        for (int i = 0; i < n; ++i) {
-          c[axis] = i;
-          f[at(c.x(), c.y(), c.z())] = out[std::size_t(i)];
-        }
-      }
-    }
-  }
+  squaredDistanceTransform3d(f, dims_);
   edt_.resize(count);
   // Float rounding of the squared transform: a hair more keeps it an upper bound.
   for (std::size_t v = 0; v < count; ++v) edt_[v] = std::isfinite(f[v]) ? float(std::sqrt(double(f[v])) * h * (1.0 + 1e-6)) : kInfF;
@@ -187,9 +165,12 @@ InteriorGrid::InteriorGrid(const Mesh& mesh, const MeshPointDistance& distance, 
   valid_ = true;
 }
 
+Eigen::Vector3i InteriorGrid::coordsOf(std::int64_t voxel) const {
+  return Eigen::Vector3i(int(voxel % dims_.x()), int((voxel / dims_.x()) % dims_.y()), int(voxel / (std::int64_t(dims_.x()) * dims_.y())));
+}
+
 Eigen::Vector3d InteriorGrid::centreOf(std::int64_t voxel) const {
-  const std::int64_t x = voxel % dims_.x(), y = (voxel / dims_.x()) % dims_.y(), z = voxel / (std::int64_t(dims_.x()) * dims_.y());
-  return origin_ + (Eigen::Vector3d(double(x), double(y), double(z)).array() + 0.5).matrix() * voxel_;
+  return origin_ + (coordsOf(voxel).cast<double>().array() + 0.5).matrix() * voxel_;
 }
 
 std::int64_t InteriorGrid::voxelOf(const Eigen::Vector3d& p) const {
@@ -216,9 +197,8 @@ std::int64_t InteriorGrid::voxelInBlock(const Eigen::Vector3d& p, const Block& b
 }
 
 std::int32_t InteriorGrid::blockOf(std::int64_t voxel) const {
-  const std::int64_t x = voxel % dims_.x(), y = (voxel / dims_.x()) % dims_.y(), z = voxel / (std::int64_t(dims_.x()) * dims_.y());
-  const int bv = block_voxels_;
-  return std::int32_t(((z / bv) * block_dims_.y() + (y / bv)) * block_dims_.x() + (x / bv));
+  const Eigen::Vector3i b = coordsOf(voxel) / block_voxels_;
+  return std::int32_t((b.z() * block_dims_.y() + b.y()) * block_dims_.x() + b.x());
 }
 
 double InteriorGrid::distanceBound(std::int64_t voxel, const Eigen::Vector3d& p) const {

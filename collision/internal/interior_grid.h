@@ -73,6 +73,7 @@ class InteriorGrid {
 
  private:
   enum : std::uint8_t { kExterior = 0, kSurface = 1, kInterior = 2 };
+  Eigen::Vector3i coordsOf(std::int64_t voxel) const;
   Eigen::Vector3d centreOf(std::int64_t voxel) const;
 
   bool valid_ = false;
