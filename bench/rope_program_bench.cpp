@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -32,6 +33,19 @@ sim::ClampAttachment clampBeside(const RobotModel& robot, const sim::RobotCollid
   T_world_clamp.translation() = T[i] * p;
   T_world_clamp.linear() = Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();  // x -> -z
   return {name, i, T[i].inverse() * T_world_clamp};
+}
+
+// FNV-1a over the reported node coordinates' bytes: two runs that should agree bit for bit print
+// the same hash.
+std::uint64_t stateHash(const sim::RopeTrack& t) {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const std::vector<Eigen::Vector3d>& frame : t.positions) {
+    for (const Eigen::Vector3d& x : frame) {
+      const auto* bytes = reinterpret_cast<const unsigned char*>(x.data());
+      for (std::size_t b = 0; b < sizeof(double) * 3; ++b) hash = (hash ^ bytes[b]) * 1099511628211ull;
+    }
+  }
+  return hash;
 }
 
 }  // namespace
@@ -102,8 +116,9 @@ int main(int argc, char** argv) {
   std::printf(" variant: %d iterations, SDF voxel %.0f mm, max step %.1f ms, at most %s convex pieces per link part\n",
               v.iterations, v.voxel_m * 1e3, v.max_step_s * 1e3, v.pieces);
   for (const sim::RopeTrack& t : res.ropes) {
-    std::printf("  %s: %d nodes, max strain %.3f %%, min bend radius %.3f m, %zu contact records\n", t.name.c_str(), t.nodes,
-                100 * t.max_strain, t.min_bend_radius_m, t.contacts.size());
+    std::printf("  %s: %d nodes, max strain %.3f %%, min bend radius %.3f m, %zu contact records, states %016llx\n",
+                t.name.c_str(), t.nodes, 100 * t.max_strain, t.min_bend_radius_m, t.contacts.size(),
+                static_cast<unsigned long long>(stateHash(t)));
   }
   std::printf("  step %.3g s (max link speed %.2f m/s; steps used %.3g..%.3g s near the ropes), %ld steps, %d iterations\n",
               res.time_step_s, res.max_link_speed_m_per_s, res.min_step_used_s, res.max_step_used_s, res.steps,
@@ -111,6 +126,17 @@ int main(int argc, char** argv) {
   std::printf("  settle at scan: %.2f s simulated (converged %d)\n", res.scan_settle.time_s, res.scan_settle.converged);
   std::printf("  program: %.1f s simulated in %.2f s wall = %.1fx real time (goal >= 20x); whole run %.2f s wall\n",
               res.duration_s, res.program_seconds, res.duration_s / res.program_seconds, res.seconds);
+  if (index == 0) {
+    // The peer: Bullet's own soft contact handler for every node (no plane-bound filter).
+    sim::ProgramRopesParams peer = p;
+    peer.contact_filter = false;
+    const sim::ProgramRopesResult bullet = sim::simulateProgramRopes(robot, T_base, q0, traj, specs, {}, peer, v.col);
+    bool same = bullet.ropes.size() == res.ropes.size();
+    for (std::size_t r = 0; same && r < res.ropes.size(); ++r) same = stateHash(bullet.ropes[r]) == stateHash(res.ropes[r]);
+    std::printf("  peer, Bullet's contact handler alone: program %.2f s wall = %.1fx real time; filter %.2fx faster, rope states %s\n",
+                bullet.program_seconds, bullet.duration_s / bullet.program_seconds, bullet.program_seconds / res.program_seconds,
+                same ? "identical" : "DIFFERENT");
+  }
   }
   return 0;
 }

@@ -324,6 +324,7 @@ ProgramRopesResult simulateProgramRopes(const RobotModel& robot, const Eigen::Is
   settings.world.time_step_s = p.max_time_step_s;
   settings.world.solver_iterations = p.solver_iterations;
   settings.world.sdf_voxel_m = p.sdf_voxel_m;
+  settings.world.contact_filter = p.contact_filter;
   settings.max_segment_length_m = p.max_segment_length_m;
   settings.segment_over_radius = p.segment_over_radius;
   settings.contact_free_end_m = p.contact_free_end_m;

@@ -54,6 +54,7 @@ struct ProgramRopesParams {
   double min_time_step_s = 1e-5;       // a faster program is refused rather than run for ever
   int solver_iterations = 40;          // Bullet position iterations per step
   double sdf_voxel_m = 0.004;          // Bullet's sparse signed-distance voxel (contact accuracy vs cost)
+  bool contact_filter = true;          // RopeWorldParams::contact_filter
   double max_segment_length_m = 0.02;
   double segment_over_radius = 1.5;
   double contact_free_end_m = 0.03;    // nodes this close (arc length) to a clamp ignore contact

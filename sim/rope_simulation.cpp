@@ -13,6 +13,7 @@
 
 #include "sim/internal/number_text.h"
 #include "sim/internal/rope_bending.h"
+#include "sim/internal/rope_contact_filter.h"
 #include "sim/internal/rope_setup.h"
 #include "twin/core/error.h"
 
@@ -47,6 +48,7 @@ constexpr int kRopeGroup = btBroadphaseProxy::DefaultFilter;
 constexpr int kColliderGroup = btBroadphaseProxy::StaticFilter;
 
 struct PieceBody {
+  std::unique_ptr<internal::HullPlanes> planes;  // the contact filter's bound (shape's user pointer)
   std::unique_ptr<btConvexHullShape> shape;
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
@@ -97,6 +99,7 @@ struct RopeWorld::Impl {
   explicit Impl(const RopeWorldParams& p) : params(p) {
     config = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(config.get());
+    if (p.contact_filter) internal::useRopeContactFilter(*dispatcher);
     broadphase = std::make_unique<btDbvtBroadphase>();
     solver = std::make_unique<btSequentialImpulseConstraintSolver>();
     world = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
@@ -337,6 +340,8 @@ int RopeWorld::addCollider(const Collider& collider, const std::vector<Mesh>& co
     for (const Vec3& v : piece.vertices) pb.shape->addPoint(toBt(v), false);
     pb.shape->recalcLocalAabb();
     pb.shape->setMargin(impl_->params.collider_margin_m);
+    pb.planes = std::make_unique<internal::HullPlanes>(internal::hullPlanes(piece));
+    internal::attachHullPlanes(*pb.shape, *pb.planes);
     pb.motion = std::make_unique<btDefaultMotionState>(T);
     btRigidBody::btRigidBodyConstructionInfo info(0.0, pb.motion.get(), pb.shape.get());
     info.m_friction = 1.0;  // soft contact friction = rope kDF * this

@@ -20,8 +20,10 @@
 // (sim/convex_pieces.h) because Bullet's soft contact only sees convex shapes properly; contact is
 // at the rope radius (Bullet's soft margin = radius - collider margin, the convex pieces keep a
 // 1 mm margin), so the rope surface touches the collider. Sparse signed-distance voxels of 4 mm
-// (Bullet's default is 0.25 m). Contacts are node-based: a sharp edge can sit between two nodes up
-// to r - sqrt(r^2 - l^2/4) inside the rope surface (3.8 mm for r = 15 mm, l = 20 mm).
+// (Bullet's default is 0.25 m); a node that a plane bound proves too far from a piece skips
+// Bullet's field (sim/internal/rope_contact_filter.h: same contacts, a fraction of the cost).
+// Contacts are node-based: a sharp edge can sit between two nodes up to r - sqrt(r^2 - l^2/4)
+// inside the rope surface (3.8 mm for r = 15 mm, l = 20 mm).
 // Not modelled: rope-rope and self contact (Bullet needs clusters for them), twist, a free rope end.
 //
 // Deterministic: single-threaded Bullet, fixed internal step, no clocks in the physics; the same
@@ -80,6 +82,9 @@ struct RopeWorldParams {
   int solver_iterations = 80;  // Bullet position iterations per step (its default 1 stretches ropes)
   double sdf_voxel_m = 0.004;  // sparse SDF voxel (Bullet's default 0.25 m)
   double collider_margin_m = 0.001;  // convex-piece margin (Bullet's default 4 cm)
+  // Skip Bullet's signed-distance field for nodes provably out of a piece's reach (identical
+  // results; false = Bullet's own handler for every node, the peer of rope_program_bench).
+  bool contact_filter = true;
   ConvexPiecesParams pieces;
 };
 
