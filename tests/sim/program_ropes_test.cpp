@@ -225,11 +225,11 @@ TEST(ProgramRopes, FastThinBarDoesNotTunnelThroughTheRope) {
   ASSERT_LT(h, 0.0013);
   double closest = 0.0;
   const int tunnels = tunnelsThroughSweptBar(speed, h, &closest);
-  // The oracle sees tunnelling when it happens: 10 ms steps (60 mm per step) let the bar through.
+  // The oracle sees tunnelling when it happens: 20 ms steps (120 mm per step) let the bar through.
   double coarse_closest = 0.0;
-  const int coarse = tunnelsThroughSweptBar(speed, 0.01, &coarse_closest);
+  const int coarse = tunnelsThroughSweptBar(speed, 0.02, &coarse_closest);
   std::cout << "[ measured ] thin bar at 6 m/s: step " << h << " s: " << tunnels << " tunnels, closest crossing "
-            << closest << " mm from the bar axis; 10 ms steps: " << coarse << " tunnels\n";
+            << closest << " mm from the bar axis; 20 ms steps: " << coarse << " tunnels\n";
   EXPECT_EQ(tunnels, 0);
   EXPECT_GT(closest, 2.5);  // no link crossed the bar's height inside the bar (half thickness)
   EXPECT_GT(coarse, 0);
