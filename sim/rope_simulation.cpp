@@ -540,6 +540,9 @@ std::vector<NodeContact> RopeWorld::ropeContacts(int rope, double tolerance_m) c
         if (sb.m_nodes[i].m_battach) continue;
         const Vec3 x = fromBt(sb.m_nodes[i].m_x);
         if ((x.array() < blo.array()).any() || (x.array() > bhi.array()).any()) continue;
+        // GJK's distance is at least the plane bound minus the piece's margin.
+        const Vec3 local = fromBt(pb.body->getWorldTransform().invXform(sb.m_nodes[i].m_x));
+        if (pb.planes->boundExceeds(local, radius + tolerance_m + im.params.collider_margin_m + 1e-9)) continue;
         btGjkEpaSolver2::sResults res;
         const double d = btGjkEpaSolver2::SignedDistance(sb.m_nodes[i].m_x, 0.0, pb.shape.get(),
                                                          pb.body->getWorldTransform(), res) - radius;

@@ -20,6 +20,12 @@ double HullPlanes::lowerBound(const Eigen::Vector3d& x) const {
   return m;
 }
 
+bool HullPlanes::boundExceeds(const Eigen::Vector3d& x, double d) const {
+  for (const Eigen::Vector4d& p : planes)
+    if (p.head<3>().dot(x) - p[3] > d) return true;
+  return false;
+}
+
 HullPlanes hullPlanes(const Mesh& hull) {
   HullPlanes out;
   if (hull.vertices.empty()) return out;
@@ -65,7 +71,7 @@ struct FilteredNodeCollide : btSoftColliders::CollideSDF_RS {
     btSoftBody::Node& n = *static_cast<btSoftBody::Node*>(leaf->data);
     const btScalar margin = n.m_im > 0 ? dynmargin : stamargin;
     const btVector3 x = T_world_piece.invXform(n.m_x);
-    if (planes->lowerBound(Eigen::Vector3d(x.x(), x.y(), x.z())) - reach > margin) return;
+    if (planes->boundExceeds(Eigen::Vector3d(x.x(), x.y(), x.z()), margin + reach)) return;
     DoNode(n);
   }
 };

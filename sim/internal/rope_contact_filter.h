@@ -35,6 +35,8 @@ struct HullPlanes {
 
   // max_f (n_f . x - o_f): a lower bound of the distance from x to the hull (<= 0 inside).
   double lowerBound(const Eigen::Vector3d& x) const;
+  // lowerBound(x) > d, stopping at the first plane that shows it (the common case far away).
+  bool boundExceeds(const Eigen::Vector3d& x, double d) const;
 };
 
 // Planes of the hull's non-degenerate triangles, each oriented away from the vertex centroid and
