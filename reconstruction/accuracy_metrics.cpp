@@ -365,15 +365,33 @@ std::vector<double> radiusErrorsRelative(const std::vector<CenterlineBranch>& tr
   checkBranches(found, "found");
   std::vector<double> out;
   for (const auto& tb : truth) {
+    // The found branch that follows this truth branch: the one holding the nearest found sample of
+    // most of its samples (lowest index on a tie). Near a junction the nearest sample may lie on a
+    // neighbouring branch (a thicker trunk passes within millimetres of a thin branch's first
+    // samples); its radius is not this branch's.
+    std::vector<std::size_t> votes(found.size(), 0);
+    for (const Eigen::Vector3d& p : tb.centerline) {
+      double best = kInf;
+      std::size_t owner = 0;
+      for (std::size_t f = 0; f < found.size(); ++f) {
+        for (const Eigen::Vector3d& q : found[f].centerline) {
+          const double d = (q - p).squaredNorm();
+          if (d < best) best = d, owner = f;
+        }
+      }
+      ++votes[owner];
+    }
+    const std::size_t follower = std::size_t(std::max_element(votes.begin(), votes.end()) - votes.begin());
     for (std::size_t i = 0; i < tb.centerline.size(); ++i) {
       const double r_truth = tb.radius[i];
       if (!(r_truth > 0.0)) throw std::invalid_argument("radiusErrorsRelative: a truth radius is not positive");
-      // Nearest found sample; among samples equally near (within 1 um: a junction, where several
-      // branches share a point with different radii) the radius nearest the truth's, so that a
-      // harness compared with itself has no error.
+      // Nearest sample of that branch; among samples equally near (within 1 um: the branch's
+      // junction point) the radius nearest the truth's, so that a harness compared with itself
+      // has no error.
       double best = kInf, r_found = 0.0;
       constexpr double kTie = 1e-6;  // m
-      for (const auto& fb : found) {
+      {
+        const auto& fb = found[follower];
         for (std::size_t k = 0; k < fb.centerline.size(); ++k) {
           const double d = (fb.centerline[k] - tb.centerline[i]).norm();
           if (d < best - kTie) {

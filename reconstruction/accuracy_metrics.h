@@ -174,9 +174,10 @@ struct CenterlineBranch {
 double meanCenterlineDistance(const std::vector<CenterlineBranch>& truth,
                               const std::vector<CenterlineBranch>& found);
 
-// Per truth sample: (r_found - r_truth) / r_truth with r_found the radius of the nearest found
-// centerline sample (any branch; among samples equally near, within 1 um, as at a junction, the
-// radius nearest the truth's). + means the model is thicker (paper Table 3). Throws
+// Per truth sample: (r_found - r_truth) / r_truth with r_found the radius of the nearest sample of
+// the found branch that follows the truth branch (the branch nearest to most of its samples; near a
+// junction another branch can be nearer, with another radius); among samples equally near, within
+// 1 um, the radius nearest the truth's. + means the model is thicker (paper Table 3). Throws
 // std::invalid_argument for a non-positive truth radius or empty found centerline.
 std::vector<double> radiusErrorsRelative(const std::vector<CenterlineBranch>& truth,
                                          const std::vector<CenterlineBranch>& found);

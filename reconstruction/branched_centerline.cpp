@@ -428,6 +428,7 @@ HarnessBranch sectionBranch(const Wireframe& wireframe, const BSplineCurve& curv
   RadiusProfileParams rp;
   rp.knot_spacing_m = hp.radius_knot_spacing_m;
   rp.confidence_z = hp.radius_confidence_z;
+  rp.relative_margin = hp.radius_margin;  // the conservative margin, as for unbranched harnesses
   rp.fallback_radius_m = params.rough_radius_m;
   const RadiusProfile profile = smoothRadiusProfile(samples.arc_length_m, radius, fitted, rp);
   HarnessBranch branch;

@@ -313,6 +313,30 @@ TEST(HarnessMetrics, BranchedHarnessUsesEveryBranch) {
   }
 }
 
+// A T whose thin branch (r 10 mm) leaves a thick trunk (r 20 mm); the found tree has the same radii
+// but its branch starts 40 mm from the junction, as reconstructed branches do (sections there see
+// both tubes). The branch's first truth samples are nearer to the trunk's junction sample than to
+// any found branch sample; their radius is still the branch's.
+TEST(HarnessMetrics, ARadiusNearAJunctionComesFromTheBranchThatFollowsTheTruth) {
+  std::vector<CenterlineBranch> truth(2), found(2);
+  for (int i = 0; i <= 100; ++i) {
+    truth[0].centerline.emplace_back(0.01 * i, 0, 0);
+    truth[0].radius.push_back(0.02);
+  }
+  for (int i = 0; i <= 50; ++i) {
+    truth[1].centerline.emplace_back(0.5, 0.01 * i, 0);
+    truth[1].radius.push_back(0.01);
+  }
+  found[0] = truth[0];
+  for (int i = 4; i <= 50; ++i) {
+    found[1].centerline.emplace_back(0.5, 0.01 * i, 0);
+    found[1].radius.push_back(0.01);
+  }
+  const std::vector<double> e = radiusErrorsRelative(truth, found);
+  ASSERT_EQ(e.size(), 152u);
+  for (std::size_t i = 0; i < e.size(); ++i) EXPECT_NEAR(e[i], 0.0, 1e-12) << i;
+}
+
 // A tree of two branches, points scanned around three of its samples (one of them where the branch
 // leaves the trunk, at the trunk's own sample there): those samples are seen, the others not,
 // branch by branch in order; with no point nothing is.
