@@ -39,6 +39,9 @@ TEST(HullPlanes, BoxBoundIsTheSignedDistanceInsideAndInFrontOfFacesAndBelowItEls
     const double truth = boxSignedDistance(local, half);
     const double bound = planes.lowerBound(T * local);
     ASSERT_LE(bound, truth + 1e-12) << local.transpose();
+    // The early-stopping form the filter uses says the same, on either side of the bound.
+    const double d = truth + 0.02 * u(rng);
+    ASSERT_EQ(planes.boundExceeds(T * local, d), bound > d) << local.transpose() << " d " << d;
     const int outside = ((local.cwiseAbs() - half).array() > 0.0).count();
     if (outside <= 1) {  // inside, or the closest point lies inside a face
       EXPECT_NEAR(bound, truth, 1e-12) << local.transpose();
