@@ -381,27 +381,14 @@ std::vector<double> radiusErrorsRelative(const std::vector<CenterlineBranch>& tr
       }
       ++votes[owner];
     }
-    const std::size_t follower = std::size_t(std::max_element(votes.begin(), votes.end()) - votes.begin());
+    const CenterlineBranch& fb = found[std::size_t(std::max_element(votes.begin(), votes.end()) - votes.begin())];
     for (std::size_t i = 0; i < tb.centerline.size(); ++i) {
       const double r_truth = tb.radius[i];
       if (!(r_truth > 0.0)) throw std::invalid_argument("radiusErrorsRelative: a truth radius is not positive");
-      // Nearest sample of that branch; among samples equally near (within 1 um: the branch's
-      // junction point) the radius nearest the truth's, so that a harness compared with itself
-      // has no error.
       double best = kInf, r_found = 0.0;
-      constexpr double kTie = 1e-6;  // m
-      {
-        const auto& fb = found[follower];
-        for (std::size_t k = 0; k < fb.centerline.size(); ++k) {
-          const double d = (fb.centerline[k] - tb.centerline[i]).norm();
-          if (d < best - kTie) {
-            best = d;
-            r_found = fb.radius[k];
-          } else if (d <= best + kTie && std::abs(fb.radius[k] - r_truth) < std::abs(r_found - r_truth)) {
-            best = std::min(best, d);
-            r_found = fb.radius[k];
-          }
-        }
+      for (std::size_t k = 0; k < fb.centerline.size(); ++k) {
+        const double d = (fb.centerline[k] - tb.centerline[i]).squaredNorm();
+        if (d < best) best = d, r_found = fb.radius[k];
       }
       out.push_back((r_found - r_truth) / r_truth);
     }

@@ -176,8 +176,8 @@ double meanCenterlineDistance(const std::vector<CenterlineBranch>& truth,
 
 // Per truth sample: (r_found - r_truth) / r_truth with r_found the radius of the nearest sample of
 // the found branch that follows the truth branch (the branch nearest to most of its samples; near a
-// junction another branch can be nearer, with another radius); among samples equally near, within
-// 1 um, the radius nearest the truth's. + means the model is thicker (paper Table 3). Throws
+// junction another branch can be nearer, with another radius, and a junction point is every
+// branch's). + means the model is thicker (paper Table 3). Throws
 // std::invalid_argument for a non-positive truth radius or empty found centerline.
 std::vector<double> radiusErrorsRelative(const std::vector<CenterlineBranch>& truth,
                                          const std::vector<CenterlineBranch>& found);
