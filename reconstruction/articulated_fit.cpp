@@ -8,7 +8,6 @@
 
 #include "reconstruction/internal/chain_model.h"
 #include "reconstruction/link_surface_samples.h"
-#include "reconstruction/internal/scan_normals.h"
 #include "reconstruction/point_kd_tree.h"
 #include "twin/core/kinematics.h"
 #include "reconstruction/scan_distance_field.h"
@@ -378,12 +377,13 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
   // 3-4. Sequential and joint refinement of the best coarse candidates; the lowest robust cost wins.
   FitScan fs;
   fs.stations = stations;
-  for (std::size_t i : voxelSubsample(near, prm.fine_voxel_m)) {
+  // The same thinning as the coarse stage's by default: not computed twice (0.3 s on the demo).
+  for (std::size_t i : prm.fine_voxel_m == prm.coarse_voxel_m ? coarse_idx : voxelSubsample(near, prm.fine_voxel_m)) {
     fs.points.push_back(near[i].cast<double>());
     fs.station.push_back(near_station[i]);
   }
   out.scan_points_used = fs.points.size();
-  if (prm.refinement.min_normal_agreement > 0.0) fs.normals = fit::scanNormals(fs.points);
+  fs.estimate_normals = prm.refinement.min_normal_agreement > 0.0;
   {
     std::vector<Eigen::Vector3f> fine_f;
     for (const Eigen::Vector3d& p : fs.points) fine_f.push_back(p.cast<float>());
@@ -448,7 +448,7 @@ ArticulatedFitResult fitArticulatedRobot(const PointCloud& scan, const RobotMode
       dense.points.push_back(p);
       dense.station.push_back(near_station[i]);
     }
-    if (prm.refinement.min_normal_agreement > 0.0) dense.normals = fit::scanNormals(dense.points);
+    dense.estimate_normals = prm.refinement.min_normal_agreement > 0.0;
     const ChainRefinement polisher(robot, fine_samples, dense);
     const Eigen::MatrixXd basis = out.base_yaw_observable ? Eigen::MatrixXd::Identity(6 + robot.dof(), 6 + robot.dof())
                                                           : withoutBaseTrade(robot, best->T_world_base, best->q);

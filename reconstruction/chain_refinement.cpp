@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "reconstruction/internal/chain_model.h"
+#include "reconstruction/internal/scan_normals.h"
 #include "reconstruction/link_surface_distance.h"
 #include "twin/core/error.h"
 
@@ -18,6 +20,20 @@ constexpr std::size_t kBlock = 2048;  // fixed blocks, summed in order: same sum
 struct LinkSurface {
   std::unique_ptr<TriangleDistanceTree> tree;  // link frame
   std::vector<Eigen::Vector3d> normals;        // per triangle, link frame (zero if degenerate)
+  Eigen::AlignedBox3d box;                     // of the mesh, link frame
+};
+
+// The scan points that can match an active link in the coming iterations: those within `reach` of
+// an active link's box at the poses T_ref. A link moved rigidly since then moves every point of its
+// box by no more than it moves one of the box's corners (the displacement is affine in the point,
+// so its length is convex and peaks at a vertex). While that bound plus the trim stays within
+// reach, no point left out can lie within the trim of a link surface, so the correspondences are
+// the ones a pass over every point finds; beyond it the set is rebuilt. Most of the cropped sphere
+// is floor, fences, tables and harnesses, and a sequential stage has one link group active.
+struct ScanCull {
+  std::vector<std::uint32_t> items;     // scan point indices, increasing
+  std::vector<Eigen::Isometry3d> T_ref;  // link poses the set was built at
+  double reach = -1.0;                   // < 0: not built
 };
 
 // Normal equations of one block of correspondences.
@@ -74,11 +90,22 @@ struct ChainRefinement::Impl {
   mutable std::vector<std::int32_t> warm_link, warm_triangle;
   // Likewise per link sample, the scan point it matched last (-1: none).
   mutable std::vector<std::vector<std::int64_t>> warm_point;
+  std::size_t sparse_points = 0;  // scan points flagged sparse
+  // FitScan::estimate_normals: the normals estimated so far.
+  std::unique_ptr<fit::ScanNormalEstimator> estimator;
+  mutable std::vector<Eigen::Vector3d> lazy_normals;
+  mutable std::vector<std::uint8_t> normal_known;
 
   Impl(const RobotModel& r, const LinkSurfaceSamples& s, const FitScan& sc) : robot(r), samples(s), scan(sc) {
     scan_tree = std::make_unique<PointKdTree>(scan.points);
     warm_link.assign(scan.points.size(), -1);
     warm_triangle.assign(scan.points.size(), -1);
+    for (std::uint8_t f : scan.sparse) sparse_points += f ? 1 : 0;
+    if (scan.estimate_normals && scan.normals.empty() && !scan.points.empty()) {
+      estimator = std::make_unique<fit::ScanNormalEstimator>(scan.points);
+      lazy_normals.assign(scan.points.size(), Eigen::Vector3d::Zero());
+      normal_known.assign(scan.points.size(), 0);
+    }
     warm_point.resize(samples.links.size());
     for (std::size_t l = 0; l < samples.links.size(); ++l) warm_point[l].assign(samples.links[l].size(), -1);
     surfaces.resize(robot.links.size());
@@ -91,19 +118,79 @@ struct ChainRefinement::Impl {
         const double len = n.norm();
         surfaces[l].normals.push_back(len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero());
       }
+      for (const Eigen::Vector3d& v : mesh.vertices) surfaces[l].box.extend(v);
       surfaces[l].tree = std::make_unique<TriangleDistanceTree>(
           mesh.vertices, mesh.triangles, std::vector<std::int32_t>(mesh.triangles.size(), std::int32_t(l)));
     }
   }
 
-  // One linearization at the current state, trim d_max and kernel scale k.
-  Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active, double d_max, double k,
-                    double m2s_weight, bool sparse_only, double min_agreement) const {
+  std::vector<int> activeLinks(const std::vector<std::uint8_t>& active) const {
+    std::vector<int> links;
+    for (std::size_t l = 0; l < robot.links.size(); ++l)
+      if (active[l] && surfaces[l].tree) links.push_back(int(l));
+    return links;
+  }
+
+  // The farthest any point of an active link's box has moved since the cull was built.
+  double cullMotion(const ScanCull& cull, const fit::PosedChain& chain, const std::vector<int>& links) const {
+    double motion = 0.0;
+    for (int l : links) {
+      const Eigen::AlignedBox3d& b = surfaces[std::size_t(l)].box;
+      const Eigen::Isometry3d& A = chain.T_world_links[std::size_t(l)];
+      const Eigen::Isometry3d& R = cull.T_ref[std::size_t(l)];
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d v = b.corner(Eigen::AlignedBox3d::CornerType(c));
+        motion = std::max(motion, (A * v - R * v).norm());
+      }
+    }
+    return motion;
+  }
+
+  void buildCull(ScanCull& cull, const fit::PosedChain& chain, const std::vector<int>& links, double reach) const {
+    const std::size_t np = scan.points.size();
+    std::vector<Eigen::Isometry3d> T_link_world(robot.links.size());
+    for (int l : links) T_link_world[std::size_t(l)] = chain.T_world_links[std::size_t(l)].inverse();
+    std::vector<std::uint8_t> keep(np, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, np, kBlock), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        for (int l : links) {
+          if (surfaces[std::size_t(l)].box.exteriorDistance(T_link_world[std::size_t(l)] * scan.points[i]) <= reach) {
+            keep[i] = 1;
+            break;
+          }
+        }
+      }
+    });
+    cull.items.clear();
+    for (std::size_t i = 0; i < np; ++i)
+      if (keep[i]) cull.items.push_back(std::uint32_t(i));
+    cull.T_ref = chain.T_world_links;
+    cull.reach = reach;
+  }
+
+  // RefinementParams::verify_scan_cull: no point left out lies within d_max of an active link.
+  void verifyCull(const ScanCull& cull, const fit::PosedChain& chain, const std::vector<int>& links, double d_max) const {
+    std::vector<std::uint8_t> in(scan.points.size(), 0);
+    for (std::uint32_t i : cull.items) in[i] = 1;
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      if (in[i]) continue;
+      for (int l : links) {
+        const Eigen::Vector3d p = chain.T_world_links[std::size_t(l)].inverse() * scan.points[i];
+        if (surfaces[std::size_t(l)].tree->nearest(p, d_max).triangle >= 0) {
+          throw InternalError("ChainRefinement: the scan cull left out point " + std::to_string(i) + ", within " +
+                              std::to_string(d_max) + " m of link " + std::to_string(l));
+        }
+      }
+    }
+  }
+
+  // One linearization at the current state, trim d_max and kernel scale k, over the scan points of
+  // `cull` (the others lie beyond the trim of every active link).
+  Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active, const ScanCull& cull,
+                    double d_max, double k, double m2s_weight, bool sparse_only, double min_agreement) const {
     const int n = 6 + robot.dof();
     const std::size_t nl = robot.links.size();
-    std::vector<int> active_links;
-    for (std::size_t l = 0; l < nl; ++l)
-      if (active[l] && surfaces[l].tree) active_links.push_back(int(l));
+    const std::vector<int> active_links = activeLinks(active);
     std::vector<Eigen::Isometry3d> T_link_world(nl);
     for (std::size_t l = 0; l < nl; ++l) T_link_world[l] = chain.T_world_links[l].inverse();
     const double k2 = k * k;
@@ -112,7 +199,7 @@ struct ChainRefinement::Impl {
     std::vector<std::pair<int, std::size_t>> sample_items;
     for (int l : active_links)
       for (std::size_t i = 0; i < samples.links[std::size_t(l)].size(); ++i) sample_items.emplace_back(l, i);
-    const std::size_t n_scan = scan.points.size();
+    const std::size_t n_scan = cull.items.size();
     const std::size_t total = n_scan + sample_items.size();
     const std::size_t blocks = (total + kBlock - 1) / kBlock;
     std::vector<Partial> parts(blocks, Partial(n, nl));
@@ -127,33 +214,40 @@ struct ChainRefinement::Impl {
           Eigen::Vector3d x, nw;
           row.setZero();
           if (item < n_scan) {
-            if (sparse_only && !scan.sparse[item]) continue;
-            ++P.scan_items;
-            const Eigen::Vector3d& p = scan.points[item];
+            const std::size_t point = cull.items[item];
+            if (sparse_only && !scan.sparse[point]) continue;
+            const Eigen::Vector3d& p = scan.points[point];
             SurfaceNearest best;
             best.distance = d_max;
-            const std::int32_t wl = warm_link[item];
+            const std::int32_t wl = warm_link[point];
             if (wl >= 0 && active[std::size_t(wl)] && surfaces[std::size_t(wl)].tree) {
               // Widened by a relative 1e-12 so that rounding in the trees' squared bound cannot
               // lose the warm triangle itself.
-              const double dw = surfaces[std::size_t(wl)].tree->distanceToTriangle(warm_triangle[item], T_link_world[std::size_t(wl)] * p);
+              const double dw = surfaces[std::size_t(wl)].tree->distanceToTriangle(warm_triangle[point], T_link_world[std::size_t(wl)] * p);
               best.distance = std::min(d_max, dw * (1.0 + 1e-12) + 1e-300);
             }
             for (int l : active_links) {
               const SurfaceNearest s = surfaces[std::size_t(l)].tree->nearest(T_link_world[std::size_t(l)] * p, best.distance);
               if (s.triangle >= 0 && s.distance <= best.distance) best = s;
             }
-            warm_link[item] = best.triangle >= 0 ? best.tag : -1;
-            warm_triangle[item] = best.triangle;
+            warm_link[point] = best.triangle >= 0 ? best.tag : -1;
+            warm_triangle[point] = best.triangle;
             if (best.triangle < 0) continue;
             link = best.tag;
             const Eigen::Isometry3d& T = chain.T_world_links[std::size_t(link)];
             nw = T.linear() * surfaces[std::size_t(link)].normals[std::size_t(best.triangle)];
             if (nw.isZero()) continue;
-            const std::int32_t st = scan.station[item];
+            const std::int32_t st = scan.station[point];
             if (st >= 0 && nw.dot(scan.stations[std::size_t(st)] - p) <= 0.0) continue;  // back face
-            if (!scan.normals.empty() && !scan.normals[item].isZero() &&
-                std::abs(scan.normals[item].dot(nw)) < min_agreement) continue;
+            const Eigen::Vector3d* normal = nullptr;
+            if (!scan.normals.empty()) {
+              normal = &scan.normals[point];
+            } else if (estimator) {
+              // Written only by this item's block, like the warm arrays.
+              if (!normal_known[point]) lazy_normals[point] = estimator->at(point), normal_known[point] = 1;
+              normal = &lazy_normals[point];
+            }
+            if (normal && !normal->isZero() && std::abs(normal->dot(nw)) < min_agreement) continue;
             x = T * best.point;
             r = nw.dot(p - x);
             fit::addNormalRow(chain, link, x, nw, row);
@@ -193,6 +287,8 @@ struct ChainRefinement::Impl {
     });
     Partial sum(n, nl);
     for (const Partial& p : parts) sum.add(p);
+    // Every scan point counts as looked at, matched or not, culled or not (scan_cost).
+    sum.scan_items = sparse_only ? sparse_points : scan.points.size();
     const Eigen::MatrixXd full = sum.H.selfadjointView<Eigen::Lower>();
     sum.H = full;
     return sum;
@@ -237,6 +333,8 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
   out.q = q0;
   out.converged = false;
   Partial last(n, robot.links.size());
+  const std::vector<int> active_links = impl_->activeLinks(active);
+  ScanCull cull;
   for (std::size_t level = 0; level < prm.max_distance_schedule_m.size(); ++level) {
     const double d_max = prm.max_distance_schedule_m[level];
     const bool final_level = level + 1 == prm.max_distance_schedule_m.size();
@@ -247,7 +345,15 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
     for (int it = 0; it < cap; ++it) {
       const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
       const bool sparse_only = !impl_->scan.sparse.empty() && d_max > prm.sparse_above_m;
-      last = impl_->linearize(chain, active, d_max, k, prm.model_to_scan_weight, sparse_only, prm.min_normal_agreement);
+      if (!prm.scan_cull) {
+        if (cull.reach < 0.0) impl_->buildCull(cull, chain, active_links, std::numeric_limits<double>::infinity());
+      } else if (cull.reach < 0.0 || impl_->cullMotion(cull, chain, active_links) + d_max > cull.reach) {
+        impl_->buildCull(cull, chain, active_links, 2.0 * d_max + prm.scan_cull_slack_m);
+        ++out.scan_cull_builds;
+      }
+      if (prm.verify_scan_cull) impl_->verifyCull(cull, chain, active_links, d_max);
+      last = impl_->linearize(chain, active, cull, d_max, k, prm.model_to_scan_weight, sparse_only,
+                              prm.min_normal_agreement);
       ++out.iterations;
       if (!any_free || last.weight <= 0.0) {
         level_converged = true;

@@ -60,6 +60,14 @@ struct RefinementParams {
   // |n_scan . n_model| below this: not a match (0: off). 0.5 (60 deg) keeps a point on an edge,
   // whose normal mixes two faces (45 deg to each), and on a surface at 2 mm noise (a few deg).
   double min_normal_agreement = 0.5;
+  // Each iteration reads only the scan points near an active link's box (chain_refinement.cpp,
+  // ScanCull); the others cannot fall within the trim. false: every point, every iteration (the
+  // oracle the cull is tested against).
+  bool scan_cull = true;
+  double scan_cull_slack_m = 0.01;  // the cull's reach: 2 x trim + this (room to move before a rebuild)
+  // Testing aid: after every cull, each point left out is searched too, and one within the trim
+  // throws InternalError.
+  bool verify_scan_cull = false;
 };
 
 // The scan as the refinement sees it: thinned points near the robot, which station measured each.
@@ -70,8 +78,12 @@ struct FitScan {
   // Points of a coarser thinning (1 = kept), used while the trim is wide: early iterations only
   // need the shape, and they are most of the iterations. Empty: every point at every level.
   std::vector<std::uint8_t> sparse;
-  // Surface normal at each point (PCA of its neighbours; zero where none), or empty: no check.
+  // Surface normal at each point (PCA of its neighbours; zero where none), or empty: no check ...
   std::vector<Eigen::Vector3d> normals;
+  // ... unless this is set: then the refinement estimates each point's normal (the same PCA,
+  // internal/scan_normals.h) the first time the point is matched, and only then. Most points of a
+  // cell (floor, fences, harnesses) never are.
+  bool estimate_normals = false;
 };
 
 struct LinkResidual {
@@ -96,6 +108,7 @@ struct RefinementResult {
   // at every angle (a round flange on the last joint), so its angle is not measured.
   Eigen::VectorXd joint_observability;
   Eigen::VectorXd joint_std_rad;  // sqrt(sigma^2 (H^-1)_jj), the free-parameter covariance
+  int scan_cull_builds = 0;       // times the scan cull was built (RefinementParams::scan_cull)
 };
 
 class ChainRefinement {
