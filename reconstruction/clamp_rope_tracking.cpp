@@ -147,11 +147,30 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
   const double start_length = params_.start_check_factor * r;
   std::vector<std::pair<std::uint32_t, float>> pending;
   std::size_t pending_taken = 0;
+  // Claims since the first of the current run of steps off the tube (below).
+  struct Claim {
+    std::uint32_t point;
+    std::int32_t owner;
+    float residual;
+  };
+  std::vector<Claim> off_claims;
   auto claim_point = [&](std::uint32_t q, float e) {
     if (owner_[q] < 0 || e < residual_[q]) {
+      off_claims.push_back({q, owner_[q], residual_[q]});
       owner_[q] = id;
       residual_[q] = e;
     }
+  };
+  // Off the tube: a step whose claimed points fit the tube with an RMS residual above
+  // off_tube_rms_factor times the median of the track's steps so far. A track that loses its
+  // harness where it rests on a thicker one bends onto the other's surface, within its bend limit:
+  // points of it lie in the claim band, but fit the circle of this radius badly.
+  std::vector<double> step_rms;
+  std::size_t off_steps = 0, off_centreline = 0;
+  auto usual_rms = [&]() {
+    std::vector<double> sorted = step_rms;
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+    return std::max(sorted[sorted.size() / 2], 0.25 * sigma);
   };
   bool judging = start_clamp >= 0;
   // Ends the judging: true when the start is this clamp's own harness (its points are claimed),
@@ -202,6 +221,21 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
       if (skip()) break;  // points ahead, but not on this harness's surface
       continue;
     }
+    double rms = 0.0;
+    for (float e : residual) rms += double(e) * double(e);
+    rms = std::sqrt(rms / double(residual.size()));
+    bool off = false;
+    if (!judging && step_rms.size() >= params_.off_tube_steps) off = rms > params_.off_tube_rms_factor * usual_rms();
+    if (off) {
+      if (off_steps++ == 0) {
+        off_claims.clear();
+        off_centreline = track.centerline.size();
+      }
+    } else {
+      off_steps = 0;
+      off_claims.clear();
+      if (!judging) step_rms.push_back(rms);
+    }
     started = true;
     gap = 0.0;
     // A point goes to the track whose tube surface it fits best: a crossing harness keeps its own.
@@ -238,6 +272,27 @@ bool RopeTracker::grow(RopeTrack& track, Eigen::Vector3d centre, Eigen::Vector3d
     }
   }
   if (judging && !settle_start()) return false;
+  // Lost its harness after a run of steps off the tube that nothing followed: those steps were
+  // on another surface. (A run that ends on the tube again was a crossing, and stands.)
+  if (track.end == RopeTrack::End::kOpen && off_steps >= params_.off_tube_steps && off_centreline >= 2) {
+    // Its harness went on for a while past the last step on the tube, straight ahead: a point
+    // that lies on the tube of that extension, as closely as a step on the tube fits (within
+    // off_tube_rms_factor of the usual residual), is still the harness's own.
+    const Eigen::Vector3d a = track.centerline[off_centreline - 1];
+    const Eigen::Vector3d d = (a - track.centerline[off_centreline - 2]).normalized();
+    const double fit = params_.off_tube_rms_factor * usual_rms();
+    const double ahead = params_.off_tube_keep_ahead_factor * r;
+    for (const Claim& c : off_claims) {
+      if (owner_[c.point] != id) continue;
+      const Eigen::Vector3d v = points_[c.point].cast<double>() - a;
+      const double t = v.dot(d);
+      if (d.allFinite() && t >= 0.0 && t <= ahead && std::abs((v - t * d).norm() - r) <= fit) continue;
+      track.rode_points.push_back(c.point);
+    }
+    std::sort(track.rode_points.begin(), track.rode_points.end());
+    track.rode_points.erase(std::unique(track.rode_points.begin(), track.rode_points.end()), track.rode_points.end());
+    track.rode_from = off_centreline;
+  }
   return started;
 }
 

@@ -12,7 +12,9 @@
 // radii are claimed only if most of their points are not another track's already: a face that
 // another harness passes across shows that harness, not the clamp's own. A track ends where it enters a clamp
 // along its bore, where it runs along an earlier track (the far end of the same harness, or the
-// trunk a branch joins), or where the harness points run out.
+// trunk a branch joins), or where the harness points run out; a lost track whose last steps fitted
+// its tube badly had ridden another surface (a thicker pack its harness rested on), and the points
+// it claimed there are listed apart (RopeTrack::rode_points).
 //
 // Tracking tells touching or crossing harnesses apart where a neighbour graph cannot: a harness
 // that passes through or rests on another keeps its own axis and radius.
@@ -48,6 +50,16 @@ struct RopeTrackParams {
   // radii of its body.
   double near_clamp_factor = 5.0;
   double noise_sigma_m = 0.002;
+  // A step whose claimed points fit the tube with an RMS residual above this many times the
+  // track's usual one (the median over its steps) is off the tube. A track that is lost (ends
+  // open) after at least off_tube_steps such steps in a row, none on the tube after them, had left
+  // its harness at the first of them and ridden another surface: the points it claimed in those
+  // steps are its rode_points. A run that ends on the tube again is a crossing and stands.
+  double off_tube_rms_factor = 3.0;
+  std::size_t off_tube_steps = 3;
+  // ... except the points of those steps that lie on the tube of the last good step's straight
+  // extension, this many radii ahead (the harness went on a little before it was lost).
+  double off_tube_keep_ahead_factor = 3.0;
 };
 
 // How far off a tube of `radius` a point may lie and still be claimed by it: |distance from the
@@ -70,6 +82,12 @@ struct RopeTrack {
   int end_track = -1;  // kTrack: the earlier track it runs along
   double length_m = 0.0;
   bool released = false;  // its points were given back (RopeTracker::release)
+  // Claimed in the run of off-tube steps before it was lost (RopeTrackParams::off_tube_rms_factor),
+  // still its own, increasing; centerline[rode_from...] are those steps' centres. They stay
+  // claimed while the tracks are put together into harnesses (the track still shows where its
+  // harness went), and are not its harness's points.
+  std::vector<std::uint32_t> rode_points;
+  std::size_t rode_from = 0;
 };
 
 class RopeTracker {

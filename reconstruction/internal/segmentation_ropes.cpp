@@ -196,6 +196,52 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
     out.rope_clamps[root].insert(out.rope_clamps[root].end(), out.rope_clamps[r].begin(), out.rope_clamps[r].end());
     out.rope_radius[root] = std::max(out.rope_radius[root], out.rope_radius[r]);
   }
+  // The points a lost track claimed while it rode another surface (clamp_rope_tracking.h) kept the
+  // harnesses together above; they are not the harness's own, so they go back, as pieces of their
+  // own, to what is left.
+  // A piece of them that touches its rope's own points more than what is left over (the surface
+  // it rode: the rest of a pack) is the harness's after all: its silhouette where the track began
+  // to drift.
+  std::vector<std::int32_t> rode(points.size(), 0), rope_of_rode(points.size(), -1);
+  bool any_rode = false;
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (std::uint32_t k : tracks[t].rode_points) {
+      if (tracker.owner()[k] != std::int32_t(t) || rope_of_point[k] < 0) continue;
+      rope_of_rode[k] = rope_of_point[k];
+      rope_of_point[k] = -1;
+      rode[k] = -1;
+      any_rode = true;
+    }
+  }
+  if (any_rode) {
+    std::vector<Eigen::Vector3f> other_pos;
+    std::vector<std::int32_t> other_rope;  // -1: left over
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (rode[k] < 0) continue;
+      other_pos.push_back(pos[k]);
+      other_rope.push_back(rope_of_point[k]);
+    }
+    std::unique_ptr<NeighbourSearch> other;
+    if (!other_pos.empty()) other = std::make_unique<NeighbourSearch>(other_pos);
+    for (const std::vector<std::uint32_t>& piece : unclaimedPieces(pos, rode, join)) {
+      const std::int32_t rope = rope_of_rode[piece.front()];
+      std::size_t to_rope = 0, to_rest = 0;
+      Neighbour nb;
+      for (std::uint32_t k : piece) {
+        if (!other || !other->nearest(pos[k], nb, 4.0f * join * join)) continue;
+        if (other_rope[nb.index] == rope) ++to_rope;
+        else if (other_rope[nb.index] < 0) ++to_rest;
+      }
+      if (to_rope > to_rest) {
+        for (std::uint32_t k : piece) rope_of_point[k] = rope;
+        continue;
+      }
+      std::vector<std::size_t> cloud_points;
+      for (std::uint32_t k : piece) cloud_points.push_back(points[k]);
+      std::sort(cloud_points.begin(), cloud_points.end());
+      out.leftovers.push_back(std::move(cloud_points));
+    }
+  }
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (rope_of_point[k] >= 0) out.ropes[rope_sets.find(std::uint32_t(rope_of_point[k]))].push_back(points[k]);
   }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <memory>
@@ -60,8 +61,7 @@ void sampleTube(std::vector<Eigen::Vector3f>& out, std::vector<int>& tag, int id
 
 // Tracks the tubes' points out of the clamps (noise 0.5 mm), points given to their tracks.
 std::unique_ptr<RopeTracker> trackTubes(const std::vector<Eigen::Vector3f>& pts, const std::vector<ClampCuttingPlanes>& clamps,
-                                        const std::vector<double>& radii) {
-  RopeTrackParams params;
+                                        const std::vector<double>& radii, RopeTrackParams params = {}) {
   params.noise_sigma_m = 0.0005;
   auto tracker = std::make_unique<RopeTracker>(pts, clamps, params);
   tracker->trackFromClamps(radii);
@@ -261,6 +261,63 @@ TEST(RopeTracker, ATrackCrossingOverAThickerTubeKeepsItsCourse) {
     if (tracker.owner()[k] >= 0) ++thick_taken;
   }
   EXPECT_LT(double(thick_taken), 0.05 * double(thick_points));
+}
+
+TEST(RopeTracker, WhatALostTrackClaimedRidingAThickerTubeIsListedApart) {
+  // A thin harness rests along the top of a thicker untracked tube (a static pack) and then goes
+  // out of sight; the thick tube runs on. Its top surface lies a thin radius below the thin axis,
+  // inside the claim band, so the track that lost its harness follows it, fitting its circle to
+  // points of another radius, until it loses that too. What it claimed there is its rode_points.
+  const std::vector<ClampCuttingPlanes> clamps = {clampAt({0, 0, 0}, 0.0, 0)};
+  const double r = 0.016, R = 0.025;
+  auto thin = [](double s) { return Eigen::Vector3d(s, 0, 0); };
+  auto thick = [&](double s) { return Eigen::Vector3d(s, 0, -(r + R)); };
+  const double vanish = 0.35;
+  // Seen from above: the upper side of each, the thick one's top hidden under the thin one
+  // where it lies beneath it.
+  auto hiddenThin = [&](const Eigen::Vector3d& p) { return p.z() < -0.3 * r || p.x() > vanish; };
+  auto hiddenThick = [&](const Eigen::Vector3d& p) {
+    if (p.z() < -(r + R)) return true;
+    return p.x() < vanish + 0.02 && std::abs(p.y()) < r;
+  };
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int> tag;
+  std::mt19937_64 rng(23);
+  sampleTube(pts, tag, 0, thin, 0.02, 0.6, r, hiddenThin, rng);
+  sampleTube(pts, tag, 1, thick, 0.15, 0.9, R, hiddenThick, rng);
+  // The share of a tube's points (beyond from_x) that the track holds as its harness's own.
+  const auto own = [&](const RopeTracker& tracker, int id, double from_x) {
+    const RopeTrack& t = tracker.tracks()[0];
+    std::size_t n = 0, of = 0;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      if (tag[k] != id || pts[k].x() < from_x) continue;
+      ++of;
+      const bool rode = std::binary_search(t.rode_points.begin(), t.rode_points.end(), std::uint32_t(k));
+      if (tracker.owner()[k] == 0 && !rode) ++n;
+    }
+    return double(n) / double(std::max<std::size_t>(of, 1));
+  };
+
+  const auto tracker = trackTubes(pts, clamps, {r});
+  ASSERT_GE(tracker->tracks().size(), 1u);
+  const RopeTrack& t = tracker->tracks()[0];
+  EXPECT_EQ(t.end, RopeTrack::End::kOpen);
+  EXPECT_GT(own(*tracker, 0, 0.1), 0.9);   // its own harness, out of the clamp's first radii
+  EXPECT_LT(own(*tracker, 1, vanish + 0.05), 0.02);
+  // Where it started riding: within a few steps of where its harness vanished.
+  ASSERT_LT(t.rode_from, t.centerline.size());
+  EXPECT_NEAR(t.centerline[t.rode_from].x(), vanish, 0.06) << t.centerline[t.rode_from].transpose();
+  std::size_t rode_thick = 0;
+  for (std::uint32_t k : t.rode_points) rode_thick += tag[k] == 1 ? 1 : 0;
+  EXPECT_GT(rode_thick, 0.8 * double(t.rode_points.size()));
+
+  // The trap is real: without the off-tube test the track takes the thick tube as its harness.
+  RopeTrackParams riding;
+  riding.off_tube_steps = 1000000;
+  const auto rider = trackTubes(pts, clamps, {r}, riding);
+  ASSERT_GE(rider->tracks().size(), 1u);
+  EXPECT_TRUE(rider->tracks()[0].rode_points.empty());
+  EXPECT_GT(own(*rider, 1, vanish + 0.05), 0.1);
 }
 
 }  // namespace
