@@ -149,6 +149,13 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
   }
   std::unique_ptr<NeighbourSearch> claimed_search;
   if (!claimed_pos.empty()) claimed_search = std::make_unique<NeighbourSearch>(claimed_pos);
+  // A piece left over, as cloud indices.
+  const auto leave = [&](const std::vector<std::uint32_t>& piece) {
+    std::vector<std::size_t> cloud_points;
+    for (std::uint32_t k : piece) cloud_points.push_back(points[k]);
+    std::sort(cloud_points.begin(), cloud_points.end());
+    out.leftovers.push_back(std::move(cloud_points));
+  };
   for (const std::vector<std::uint32_t>& piece : unclaimedPieces(pos, rope_of_point, join)) {
     std::map<std::int32_t, std::size_t> near_rope;
     Neighbour nb;
@@ -185,10 +192,7 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
         continue;
       }
     }
-    std::vector<std::size_t> cloud_points;
-    for (std::uint32_t k : piece) cloud_points.push_back(points[k]);
-    std::sort(cloud_points.begin(), cloud_points.end());
-    out.leftovers.push_back(std::move(cloud_points));
+    leave(piece);
   }
   for (std::size_t r = 0; r < out.ropes.size(); ++r) {
     const std::uint32_t root = rope_sets.find(std::uint32_t(r));
@@ -236,10 +240,7 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
         for (std::uint32_t k : piece) rope_of_point[k] = rope;
         continue;
       }
-      std::vector<std::size_t> cloud_points;
-      for (std::uint32_t k : piece) cloud_points.push_back(points[k]);
-      std::sort(cloud_points.begin(), cloud_points.end());
-      out.leftovers.push_back(std::move(cloud_points));
+      leave(piece);
     }
   }
   for (std::size_t k = 0; k < points.size(); ++k) {
