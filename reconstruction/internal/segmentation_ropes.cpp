@@ -228,13 +228,16 @@ RopeSplit splitByRopes(const PointCloud& cloud, const std::vector<std::size_t>& 
     std::unique_ptr<NeighbourSearch> other;
     if (!other_pos.empty()) other = std::make_unique<NeighbourSearch>(other_pos);
     for (const std::vector<std::uint32_t>& piece : unclaimedPieces(pos, rode, join)) {
+      // The harness (the ropes joined above) of the piece's first point; one lost track made it.
       const std::int32_t rope = rope_of_rode[piece.front()];
+      const std::uint32_t harness = rope_sets.find(std::uint32_t(rope));
       std::size_t to_rope = 0, to_rest = 0;
       Neighbour nb;
       for (std::uint32_t k : piece) {
         if (!other || !other->nearest(pos[k], nb, 4.0f * join * join)) continue;
-        if (other_rope[nb.index] == rope) ++to_rope;
-        else if (other_rope[nb.index] < 0) ++to_rest;
+        const std::int32_t o = other_rope[nb.index];
+        if (o < 0) ++to_rest;
+        else if (rope_sets.find(std::uint32_t(o)) == harness) ++to_rope;
       }
       if (to_rope > to_rest) {
         for (std::uint32_t k : piece) rope_of_point[k] = rope;
