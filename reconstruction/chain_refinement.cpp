@@ -101,7 +101,7 @@ struct ChainRefinement::Impl {
     warm_link.assign(scan.points.size(), -1);
     warm_triangle.assign(scan.points.size(), -1);
     for (std::uint8_t f : scan.sparse) sparse_points += f ? 1 : 0;
-    if (scan.estimate_normals && scan.normals.empty() && !scan.points.empty()) {
+    if (scan.estimate_normals && !scan.points.empty()) {
       estimator = std::make_unique<fit::ScanNormalEstimator>(scan.points);
       lazy_normals.assign(scan.points.size(), Eigen::Vector3d::Zero());
       normal_known.assign(scan.points.size(), 0);
@@ -172,10 +172,12 @@ struct ChainRefinement::Impl {
   void verifyCull(const ScanCull& cull, const fit::PosedChain& chain, const std::vector<int>& links, double d_max) const {
     std::vector<std::uint8_t> in(scan.points.size(), 0);
     for (std::uint32_t i : cull.items) in[i] = 1;
+    std::vector<Eigen::Isometry3d> T_link_world(robot.links.size());
+    for (int l : links) T_link_world[std::size_t(l)] = chain.T_world_links[std::size_t(l)].inverse();
     for (std::size_t i = 0; i < scan.points.size(); ++i) {
       if (in[i]) continue;
       for (int l : links) {
-        const Eigen::Vector3d p = chain.T_world_links[std::size_t(l)].inverse() * scan.points[i];
+        const Eigen::Vector3d p = T_link_world[std::size_t(l)] * scan.points[i];
         if (surfaces[std::size_t(l)].tree->nearest(p, d_max).triangle >= 0) {
           throw InternalError("ChainRefinement: the scan cull left out point " + std::to_string(i) + ", within " +
                               std::to_string(d_max) + " m of link " + std::to_string(l));
@@ -186,11 +188,11 @@ struct ChainRefinement::Impl {
 
   // One linearization at the current state, trim d_max and kernel scale k, over the scan points of
   // `cull` (the others lie beyond the trim of every active link).
-  Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active, const ScanCull& cull,
-                    double d_max, double k, double m2s_weight, bool sparse_only, double min_agreement) const {
+  Partial linearize(const fit::PosedChain& chain, const std::vector<std::uint8_t>& active,
+                    const std::vector<int>& active_links, const ScanCull& cull, double d_max, double k,
+                    double m2s_weight, bool sparse_only, double min_agreement) const {
     const int n = 6 + robot.dof();
     const std::size_t nl = robot.links.size();
-    const std::vector<int> active_links = activeLinks(active);
     std::vector<Eigen::Isometry3d> T_link_world(nl);
     for (std::size_t l = 0; l < nl; ++l) T_link_world[l] = chain.T_world_links[l].inverse();
     const double k2 = k * k;
@@ -239,15 +241,12 @@ struct ChainRefinement::Impl {
             if (nw.isZero()) continue;
             const std::int32_t st = scan.station[point];
             if (st >= 0 && nw.dot(scan.stations[std::size_t(st)] - p) <= 0.0) continue;  // back face
-            const Eigen::Vector3d* normal = nullptr;
-            if (!scan.normals.empty()) {
-              normal = &scan.normals[point];
-            } else if (estimator) {
+            if (estimator) {
               // Written only by this item's block, like the warm arrays.
               if (!normal_known[point]) lazy_normals[point] = estimator->at(point), normal_known[point] = 1;
-              normal = &lazy_normals[point];
+              const Eigen::Vector3d& normal = lazy_normals[point];
+              if (!normal.isZero() && std::abs(normal.dot(nw)) < min_agreement) continue;
             }
-            if (normal && !normal->isZero() && std::abs(normal->dot(nw)) < min_agreement) continue;
             x = T * best.point;
             r = nw.dot(p - x);
             fit::addNormalRow(chain, link, x, nw, row);
@@ -299,8 +298,6 @@ ChainRefinement::ChainRefinement(const RobotModel& robot, const LinkSurfaceSampl
     : impl_(std::make_unique<Impl>(robot, samples, scan)) {
   if (samples.links.size() != robot.links.size()) throw InternalError("ChainRefinement: samples of another robot");
   if (scan.station.size() != scan.points.size()) throw InternalError("ChainRefinement: one station per point");
-  if (!scan.normals.empty() && scan.normals.size() != scan.points.size())
-    throw InternalError("ChainRefinement: one normal per point");
   if (!scan.sparse.empty() && scan.sparse.size() != scan.points.size())
     throw InternalError("ChainRefinement: one sparse flag per point");
 }
@@ -345,14 +342,12 @@ RefinementResult ChainRefinement::refine(const Eigen::Isometry3d& T_world_base, 
     for (int it = 0; it < cap; ++it) {
       const fit::PosedChain chain = fit::poseChain(robot, out.T_world_base, out.q);
       const bool sparse_only = !impl_->scan.sparse.empty() && d_max > prm.sparse_above_m;
-      if (!prm.scan_cull) {
-        if (cull.reach < 0.0) impl_->buildCull(cull, chain, active_links, std::numeric_limits<double>::infinity());
-      } else if (cull.reach < 0.0 || impl_->cullMotion(cull, chain, active_links) + d_max > cull.reach) {
+      if (cull.reach < 0.0 || impl_->cullMotion(cull, chain, active_links) + d_max > cull.reach) {
         impl_->buildCull(cull, chain, active_links, 2.0 * d_max + prm.scan_cull_slack_m);
         ++out.scan_cull_builds;
       }
       if (prm.verify_scan_cull) impl_->verifyCull(cull, chain, active_links, d_max);
-      last = impl_->linearize(chain, active, cull, d_max, k, prm.model_to_scan_weight, sparse_only,
+      last = impl_->linearize(chain, active, active_links, cull, d_max, k, prm.model_to_scan_weight, sparse_only,
                               prm.min_normal_agreement);
       ++out.iterations;
       if (!any_free || last.weight <= 0.0) {

@@ -5,8 +5,8 @@
 // Two point-to-plane terms, both with the model's surface normal n:
 //  - scan-to-model: each scan point p and its closest point c on the posed link triangles,
 //    r = n . (p - c). Kept only when the triangle faces the station that measured p (a scanner sees
-//    only the front of a link, so a match on a back face is a wrong match), and, when the scan
-//    has normals, only when the point's normal agrees with the face's (|n_p . n| >=
+//    only the front of a link, so a match on a back face is a wrong match), and, with
+//    FitScan::estimate_normals, only when the point's normal agrees with the face's (|n_p . n| >=
 //    min_normal_agreement): the floor or table around a link's foot lies within the trim of its
 //    side faces, and on the Panda's those points turned the base 0.03 deg;
 //  - model-to-scan: each link sample x that faces some station and its nearest scan point p,
@@ -60,11 +60,10 @@ struct RefinementParams {
   // |n_scan . n_model| below this: not a match (0: off). 0.5 (60 deg) keeps a point on an edge,
   // whose normal mixes two faces (45 deg to each), and on a surface at 2 mm noise (a few deg).
   double min_normal_agreement = 0.5;
-  // Each iteration reads only the scan points near an active link's box (chain_refinement.cpp,
-  // ScanCull); the others cannot fall within the trim. false: every point, every iteration (the
-  // oracle the cull is tested against).
-  bool scan_cull = true;
-  double scan_cull_slack_m = 0.01;  // the cull's reach: 2 x trim + this (room to move before a rebuild)
+  // Each iteration reads only the scan points within 2 x trim + this of an active link's box
+  // (chain_refinement.cpp, ScanCull: room to move before a rebuild; the others cannot fall within
+  // the trim). Infinity: every point, every iteration.
+  double scan_cull_slack_m = 0.01;
   // Testing aid: after every cull, each point left out is searched too, and one within the trim
   // throws InternalError.
   bool verify_scan_cull = false;
@@ -78,11 +77,9 @@ struct FitScan {
   // Points of a coarser thinning (1 = kept), used while the trim is wide: early iterations only
   // need the shape, and they are most of the iterations. Empty: every point at every level.
   std::vector<std::uint8_t> sparse;
-  // Surface normal at each point (PCA of its neighbours; zero where none), or empty: no check ...
-  std::vector<Eigen::Vector3d> normals;
-  // ... unless this is set: then the refinement estimates each point's normal (the same PCA,
-  // internal/scan_normals.h) the first time the point is matched, and only then. Most points of a
-  // cell (floor, fences, harnesses) never are.
+  // The normal-agreement test (min_normal_agreement) on: each point's surface normal (PCA of its
+  // neighbours, internal/scan_normals.h; zero where none, which passes) is estimated the first time
+  // the point is matched, and only then. Most points of a cell (floor, fences, harnesses) never are.
   bool estimate_normals = false;
 };
 
@@ -108,7 +105,7 @@ struct RefinementResult {
   // at every angle (a round flange on the last joint), so its angle is not measured.
   Eigen::VectorXd joint_observability;
   Eigen::VectorXd joint_std_rad;  // sqrt(sigma^2 (H^-1)_jj), the free-parameter covariance
-  int scan_cull_builds = 0;       // times the scan cull was built (RefinementParams::scan_cull)
+  int scan_cull_builds = 0;       // times the scan cull was built (RefinementParams::scan_cull_slack_m)
 };
 
 class ChainRefinement {
